@@ -1,0 +1,347 @@
+"""Typed, validated experiment configs.
+
+A config is a tree of frozen dataclasses loaded from ``configs/*.yaml``; ``--set a.b=value`` overrides
+are applied before validation. Every field declares its type and allowed values in its metadata, so an
+unknown key, a wrong type or a value out of range fails on load with one line naming the file, the
+field, the value and what is allowed (:class:`ConfigError`).
+
+Sections (thesis names in brackets):
+- ``env``: which environment and its task options (§4.1).
+- ``ppo``: Alice's learner [Tables 5.1, 6.1, 7.1]. Also the learner of single-task PPO runs.
+- ``td3``: Bob's learner [Tables 5.3, 6.1, 7.1, 7.2]. Also the learner of single-task TD3/DDPG runs.
+- ``curriculum``: how Bob's goals are chosen: ``random``, ``asp`` (Algorithms 1-3), ``her`` (§7.3.3),
+  or ``none`` for single-task envs such as Pendulum.
+- ``train``: sizes of the compiled program, evaluation and checkpoint cadence.
+
+Static vs traced: integer sizes (hidden sizes, batch sizes, horizons, buffer capacity) fix array shapes
+and are static; float coefficients (learning rates, noise scales, loss coefficients) are passed to the
+learners as traced arrays so one program can ``vmap`` over them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A config that cannot be run. ``str(err)`` is a single line meant for the user."""
+
+
+def _f(default, *, doc: str = "", lo=None, hi=None, lo_open=False, hi_open=False, choices=None):
+    """A config field with its allowed range (``lo``/``hi`` inclusive unless ``*_open``) or choices."""
+    meta = {"doc": doc, "lo": lo, "hi": hi, "lo_open": lo_open, "hi_open": hi_open, "choices": choices}
+    return field(default=default, metadata=meta)
+
+
+ENV_NAMES = ("pointmass", "ur3e", "pendulum")
+CURRICULA = ("none", "random", "asp", "her")
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    name: str = _f("pointmass", doc="registered env name", choices=ENV_NAMES)
+    dim: int = _f(2, doc="pointmass: dimension N", choices=(1, 2))
+    reward: str = _f("sparse", doc="sparse: 1 on success else 0; dense: -distance", choices=("sparse", "dense"))
+    init: str = _f("home", doc="initial state: home (pointmass: origin) or random", choices=("home", "random"))
+    goal_sampler: str = _f(
+        "spherical", doc="ur3e goal sampler (eq. 4.3) or uniform in volume", choices=("spherical", "uniform")
+    )
+    success_radius: float = _f(0.05, doc="goal reached within this distance", lo=0.0, lo_open=True)
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """Alice (PPO). Defaults: Table 6.1."""
+
+    lr: float = _f(1e-3, lo=0.0, lo_open=True)
+    clip_eps: float = _f(0.2, lo=0.0, lo_open=True)
+    max_grad_norm: float = _f(0.5, lo=0.0, lo_open=True)
+    epochs: int = _f(10, lo=1)
+    num_minibatches: int = _f(1, lo=1, doc="minibatches per epoch over the iteration's B trajectories")
+    gamma: float = _f(0.99, lo=0.0, hi=1.0)
+    gae_lambda: float = _f(0.95, lo=0.0, hi=1.0)
+    vf_coef: float = _f(0.5, lo=0.0)
+    ent_coef: float = _f(0.0, lo=0.0)
+    hidden: int = _f(128, lo=1)
+    layers: int = _f(2, lo=1, hi=8)
+    max_steps: int = _f(100, lo=1, doc="Alice's time limit (steps)")
+    # Single-task PPO (Pendulum, Table 5.1): rollout length per env between updates.
+    rollout_steps: int = _f(2048, lo=1)
+    normalize_advantages: bool = _f(True)
+
+
+@dataclass(frozen=True)
+class TD3Config:
+    """Bob (TD3 / DDPG). Defaults: Table 6.1."""
+
+    algo: str = _f("td3", choices=("td3", "ddpg"), doc="ddpg = no twin critic, no smoothing, delay 1")
+    actor_lr: float = _f(1e-4, lo=0.0, lo_open=True)
+    critic_lr: float = _f(1e-3, lo=0.0, lo_open=True)
+    expl_noise: float = _f(0.01, lo=0.0, doc="std of Gaussian exploration noise, in units of max action")
+    batch_size: int = _f(128, lo=1)
+    buffer_size: int = _f(1_000_000, lo=1)
+    gamma: float = _f(0.99, lo=0.0, hi=1.0)
+    tau: float = _f(0.005, lo=0.0, hi=1.0, lo_open=True)
+    policy_delay: int = _f(2, lo=1)
+    target_noise: float = _f(0.2, lo=0.0)
+    target_noise_clip: float = _f(0.5, lo=0.0)
+    uniform_target_noise: bool = _f(False, doc="reproduce the thesis's uniform target-noise bug (§5.3)")
+    hidden: int = _f(128, lo=1)
+    layers: int = _f(2, lo=1, hi=8)
+    max_steps: int = _f(100, lo=1, doc="Bob's time limit (steps)")
+    train_freq: float = _f(1.0, lo=0.0, doc="gradient updates per train_freq_unit")
+    train_freq_unit: str = _f("step", choices=("step", "episode"))
+    learning_starts: int = _f(0, lo=0, doc="transitions per seed before updates start")
+
+
+@dataclass(frozen=True)
+class CurriculumConfig:
+    name: str = _f("random", choices=CURRICULA)
+    alice_reward: str = _f("time", choices=("time", "time_bounded", "sparse"), doc="Alice's reward (§6.2)")
+    stop_threshold: float = _f(0.2, lo=0.0, doc="STOP when ||a||_2 / action_dim < threshold (time rewards)")
+    dynamic_window: bool = _f(False, doc="eq. 6.2: Alice's limit +1 after Bob succeeds, -1 after he fails")
+    behaviour_cloning: bool = _f(False, doc="relabel Alice's trajectory with g into Bob's buffer if Bob failed")
+    random_init: bool = _f(False, doc="ASP episodes start from random initial states")
+    random_goal_every: int = _f(0, lo=0, doc="every k-th episode Bob gets a random goal (0 = never)")
+    num_alices: int = _f(1, lo=1, doc="several Alices take turns")
+    her_strategy: str = _f("future", choices=("future", "final", "episode"))
+    her_k: int = _f(4, lo=0, doc="relabelled goals per transition")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    episodes: int = _f(1000, lo=1, doc="episodes per seed")
+    num_envs: int = _f(20, lo=1, doc="B: parallel episode slots per seed")
+    seeds: int = _f(1, lo=1)
+    seed: int = _f(0, lo=0, doc="base seed; seed i of a sweep uses seed + i")
+    agent: str = _f("td3", choices=("td3", "ppo"), doc="single-task runs (curriculum none): which learner")
+    eval_every: int = _f(100, lo=1, doc="episodes per seed between evaluations")
+    eval_goals: int = _f(20, lo=1)
+    checkpoint_every: int = _f(1, lo=0, doc="evaluations between checkpoints (0 = only at the end)")
+    updates_ratio: float = _f(1.0, lo=0.0, doc="scales Bob's updates per iteration (thesis rate x B x ratio)")
+
+
+@dataclass(frozen=True)
+class Config:
+    env: EnvConfig = field(default_factory=EnvConfig)
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    td3: TD3Config = field(default_factory=TD3Config)
+    curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+    name: str = _f("experiment", doc="experiment name, used for output folders")
+
+    def replace(self, **overrides: Any) -> Config:
+        """``cfg.replace(**{"td3.actor_lr": 3e-4})``: a validated copy with dotted overrides."""
+        return from_dict(apply_overrides(to_dict(self), overrides), source="<replace>")
+
+
+# ---------------------------------------------------------------------------------------------------
+# Conversion and validation
+
+
+def to_dict(cfg: Any) -> dict:
+    return dataclasses.asdict(cfg)
+
+
+def _hints(cls) -> dict:
+    return typing.get_type_hints(cls)
+
+
+def _allowed(f: dataclasses.Field) -> str:
+    m = f.metadata
+    if m.get("choices") is not None:
+        return "one of " + ", ".join(repr(c) for c in m["choices"])
+    parts = []
+    if m.get("lo") is not None:
+        parts.append(f"{'>' if m['lo_open'] else '>='} {m['lo']}")
+    if m.get("hi") is not None:
+        parts.append(f"{'<' if m['hi_open'] else '<='} {m['hi']}")
+    return " and ".join(parts) if parts else "any value"
+
+
+def _coerce(value: Any, typ: Any, where: str) -> Any:
+    """Checks ``value`` against a scalar field type; ints are accepted for floats, nothing else converts."""
+    if typ is bool:
+        if isinstance(value, bool):
+            return value
+        raise ConfigError(f"{where} = {value!r}: expected true or false")
+    if typ is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            if isinstance(value, float) and value.is_integer() and abs(value) < 2**53:
+                return int(value)  # YAML "1e6" is a float; accept integral floats for sizes
+            raise ConfigError(f"{where} = {value!r}: expected an integer")
+        return value
+    if typ is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where} = {value!r}: expected a number")
+        value = float(value)
+        if not math.isfinite(value):
+            raise ConfigError(f"{where} = {value!r}: expected a finite number")
+        return value
+    if typ is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{where} = {value!r}: expected a string")
+        return value
+    raise TypeError(f"unsupported config field type {typ}")  # pragma: no cover - schema bug
+
+
+def _check_range(value: Any, f: dataclasses.Field, where: str) -> None:
+    m = f.metadata
+    ok = True
+    if m.get("choices") is not None:
+        ok = value in m["choices"]
+    else:
+        lo, hi = m.get("lo"), m.get("hi")
+        if lo is not None:
+            ok &= value > lo if m["lo_open"] else value >= lo
+        if hi is not None:
+            ok &= value < hi if m["hi_open"] else value <= hi
+    if not ok:
+        raise ConfigError(f"{where} = {value!r}: must be {_allowed(f)}")
+
+
+def _build(cls, data: Any, prefix: str, source: str):
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: {prefix or 'config'} must be a mapping, got {data!r}")
+    hints = _hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        key = f"{prefix}{unknown[0]}"
+        raise ConfigError(
+            f"{source}: unknown field {key!r}; allowed in {prefix.rstrip('.') or 'top level'}: "
+            + ", ".join(fields)
+        )
+    kwargs = {}
+    for name, value in data.items():
+        f, typ, where = fields[name], hints[name], f"{source}: {prefix}{name}"
+        if dataclasses.is_dataclass(typ):
+            kwargs[name] = _build(typ, value, f"{prefix}{name}.", source)
+        else:
+            value = _coerce(value, typ, where)
+            _check_range(value, f, where)
+            kwargs[name] = value
+    return cls(**kwargs)
+
+
+def _cross_checks(cfg: Config, source: str) -> None:
+    """Constraints between fields."""
+    e, c = cfg.env, cfg.curriculum
+    if e.name == "pendulum" and c.name != "none":
+        raise ConfigError(f"{source}: curriculum.name = {c.name!r}: pendulum is not goal-conditioned; use 'none'")
+    if e.name != "pendulum" and c.name == "none":
+        raise ConfigError(
+            f"{source}: curriculum.name = 'none': env {e.name!r} is goal-conditioned; use random, asp or her"
+        )
+    if e.name == "pointmass" and e.reward != "sparse":
+        raise ConfigError(f"{source}: env.reward = {e.reward!r}: the point mass has only the 'sparse' reward")
+    if cfg.ppo.num_minibatches > cfg.train.num_envs and c.name == "asp":
+        raise ConfigError(
+            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must be <= train.num_envs "
+            f"({cfg.train.num_envs}), Alice's update splits the iteration's B trajectories"
+        )
+    if cfg.train.num_envs % cfg.ppo.num_minibatches and c.name == "asp":
+        raise ConfigError(
+            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide train.num_envs "
+            f"({cfg.train.num_envs})"
+        )
+    if cfg.train.eval_every % cfg.train.num_envs:
+        raise ConfigError(
+            f"{source}: train.eval_every = {cfg.train.eval_every}: must be a multiple of train.num_envs "
+            f"({cfg.train.num_envs}), one iteration runs num_envs episodes per seed"
+        )
+
+
+def from_dict(data: dict | None, source: str = "<dict>") -> Config:
+    cfg = _build(Config, data or {}, "", source)
+    _cross_checks(cfg, source)
+    return cfg
+
+
+def parse_value(text: str) -> Any:
+    """A ``--set`` value is parsed as YAML: ``3e-4`` is a float, ``true`` a bool, ``asp`` a string."""
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def apply_overrides(data: dict, overrides: dict[str, Any] | list[str], source: str = "--set") -> dict:
+    """Applies dotted overrides (``{"a.b": v}`` or ``["a.b=v", ...]``) to a nested dict copy."""
+    if isinstance(overrides, list):
+        pairs = {}
+        for item in overrides:
+            if "=" not in item:
+                raise ConfigError(f"{source} {item!r}: expected KEY=VALUE, e.g. td3.actor_lr=3e-4")
+            k, v = item.split("=", 1)
+            pairs[k.strip()] = parse_value(v)
+        overrides = pairs
+    out = _deepcopy(data)
+    for key, value in overrides.items():
+        node, parts = out, key.split(".")
+        for p in parts[:-1]:
+            nxt = node.get(p)
+            if nxt is None:
+                nxt = node[p] = {}
+            if not isinstance(nxt, dict):
+                raise ConfigError(f"{source} {key}: {p!r} is not a section")
+            node = nxt
+        node[parts[-1]] = value
+    return out
+
+
+def _deepcopy(d: Any) -> Any:
+    return {k: _deepcopy(v) for k, v in d.items()} if isinstance(d, dict) else d
+
+
+def load(path: str | Path, overrides: list[str] | dict | None = None) -> Config:
+    """Loads and validates a YAML config; raises :class:`ConfigError` with a one-line message."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read config file: {e.strerror or e}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+        raise ConfigError(f"{path}: not valid YAML{at}: {getattr(e, 'problem', e)}") from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of sections at the top level")
+    if overrides:
+        data = apply_overrides(data, overrides)
+    data.setdefault("name", path.stem)
+    return from_dict(data, source=str(path))
+
+
+def dump(cfg: Config) -> str:
+    return yaml.safe_dump(to_dict(cfg), sort_keys=False)
+
+
+def field_docs(cls=Config, prefix: str = "") -> list[tuple[str, Any, str, str]]:
+    """(dotted name, default, allowed, doc) for every field: used by ``asp-jax config --help``."""
+    rows = []
+    hints = _hints(cls)
+    for f in dataclasses.fields(cls):
+        typ = hints[f.name]
+        if dataclasses.is_dataclass(typ):
+            rows += field_docs(typ, prefix + f.name + ".")
+        else:
+            rows.append((prefix + f.name, f.default, _allowed(f), f.metadata.get("doc", "")))
+    return rows
+
+
+__all__ = [
+    "Config", "ConfigError", "CurriculumConfig", "EnvConfig", "PPOConfig", "TD3Config", "TrainConfig",
+    "apply_overrides", "dump", "from_dict", "load", "to_dict", "field_docs",
+]
