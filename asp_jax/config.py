@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,8 +30,29 @@ from typing import Any
 
 import yaml
 
+from asp_jax.errors import UserError
 
-class ConfigError(ValueError):
+
+class _Loader(yaml.SafeLoader):
+    """YAML 1.2 floats: PyYAML (YAML 1.1) reads ``1e-4`` as a string; here it is the number users mean."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(
+        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?|[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+        |\.[0-9_]+(?:[eE][-+][0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$""",
+        re.X,
+    ),
+    list("-+0123456789."),
+)
+
+
+def _yaml_load(text: str):
+    return yaml.load(text, Loader=_Loader)
+
+
+class ConfigError(UserError, ValueError):
     """A config that cannot be run. ``str(err)`` is a single line meant for the user."""
 
 
@@ -99,6 +121,7 @@ class TD3Config:
     train_freq: float = _f(1.0, lo=0.0, doc="gradient updates per train_freq_unit")
     train_freq_unit: str = _f("step", choices=("step", "episode"))
     learning_starts: int = _f(0, lo=0, doc="transitions per seed before updates start")
+    max_grad_norm: float = _f(0.0, lo=0.0, doc="global gradient-norm clip (0 = off; Table 5.2 DDPG: 1.0)")
 
 
 @dataclass(frozen=True)
@@ -209,7 +232,7 @@ def _check_range(value: Any, f: dataclasses.Field, where: str) -> None:
 
 def _build(cls, data: Any, prefix: str, source: str):
     if not isinstance(data, dict):
-        raise ConfigError(f"{source}: {prefix or 'config'} must be a mapping, got {data!r}")
+        raise ConfigError(f"{source}: {prefix.rstrip('.') or 'config'} must be a mapping, got {data!r}")
     hints = _hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(data) - set(fields))
@@ -242,20 +265,21 @@ def _cross_checks(cfg: Config, source: str) -> None:
         )
     if e.name == "pointmass" and e.reward != "sparse":
         raise ConfigError(f"{source}: env.reward = {e.reward!r}: the point mass has only the 'sparse' reward")
-    if cfg.ppo.num_minibatches > cfg.train.num_envs and c.name == "asp":
+    steps = cfg.train.num_envs * cfg.ppo.max_steps
+    if c.name == "asp" and steps % cfg.ppo.num_minibatches:
         raise ConfigError(
-            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must be <= train.num_envs "
-            f"({cfg.train.num_envs}), Alice's update splits the iteration's B trajectories"
-        )
-    if cfg.train.num_envs % cfg.ppo.num_minibatches and c.name == "asp":
-        raise ConfigError(
-            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide train.num_envs "
-            f"({cfg.train.num_envs})"
+            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide train.num_envs x "
+            f"ppo.max_steps ({steps}), the padded steps of Alice's update"
         )
     if cfg.train.eval_every % cfg.train.num_envs:
         raise ConfigError(
             f"{source}: train.eval_every = {cfg.train.eval_every}: must be a multiple of train.num_envs "
             f"({cfg.train.num_envs}), one iteration runs num_envs episodes per seed"
+        )
+    if cfg.train.episodes % cfg.train.eval_every:
+        raise ConfigError(
+            f"{source}: train.episodes = {cfg.train.episodes}: must be a multiple of train.eval_every "
+            f"({cfg.train.eval_every}), training runs in chunks of one evaluation period"
         )
 
 
@@ -268,7 +292,7 @@ def from_dict(data: dict | None, source: str = "<dict>") -> Config:
 def parse_value(text: str) -> Any:
     """A ``--set`` value is parsed as YAML: ``3e-4`` is a float, ``true`` a bool, ``asp`` a string."""
     try:
-        return yaml.safe_load(text)
+        return _yaml_load(text)
     except yaml.YAMLError:
         return text
 
@@ -309,7 +333,7 @@ def load(path: str | Path, overrides: list[str] | dict | None = None) -> Config:
     except OSError as e:
         raise ConfigError(f"{path}: cannot read config file: {e.strerror or e}") from None
     try:
-        data = yaml.safe_load(text)
+        data = _yaml_load(text)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""

@@ -1,0 +1,72 @@
+"""Orbax checkpoints of the whole (vmapped) training state, written atomically.
+
+A checkpoint at ``RUN/checkpoints/<chunk>`` holds the state pytree and a JSON ``meta`` with the chunk
+index and the resolved config. Orbax writes to a temporary directory and renames it when complete, so an
+interrupted save leaves the previous checkpoint intact. ``restore`` refuses a checkpoint whose config
+differs from the run's ``config.yaml``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import jax
+import orbax.checkpoint as ocp
+
+
+class CheckpointMismatch(ValueError):
+    pass
+
+
+def _manager(run_dir: Path, create: bool = True) -> ocp.CheckpointManager:
+    options = ocp.CheckpointManagerOptions(max_to_keep=2, create=create, enable_async_checkpointing=False)
+    return ocp.CheckpointManager(Path(run_dir).absolute() / "checkpoints", options=options)
+
+
+def save(run_dir: Path, step: int, state: Any, meta: dict) -> None:
+    with _manager(run_dir) as mngr:
+        mngr.save(step, args=ocp.args.Composite(state=ocp.args.StandardSave(state), meta=ocp.args.JsonSave(meta)))
+        mngr.wait_until_finished()
+
+
+def latest_step(run_dir: Path) -> int | None:
+    if not (Path(run_dir) / "checkpoints").is_dir():
+        return None
+    with _manager(run_dir, create=False) as mngr:
+        return mngr.latest_step()
+
+
+def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: int | None = None):
+    """Restores (state, meta) of ``step`` (default: latest) into the structure of ``like``."""
+    run_dir = Path(run_dir)
+    step = latest_step(run_dir) if step is None else step
+    if step is None:
+        raise FileNotFoundError(f"{run_dir / 'checkpoints'}: no checkpoint to restore")
+    abstract = jax.tree.map(ocp.utils.to_shape_dtype_struct, like)
+    with _manager(run_dir, create=False) as mngr:
+        meta = mngr.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
+        if expect_config is not None and meta.get("config") != expect_config:
+            diff = _first_difference(meta.get("config") or {}, expect_config)
+            raise CheckpointMismatch(
+                f"{run_dir}: checkpoint {step} was written with a different config ({diff}); refusing to resume"
+            )
+        try:
+            out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract)))
+        except (ValueError, KeyError) as e:
+            raise CheckpointMismatch(
+                f"{run_dir}: checkpoint {step} does not match this program's state: {e}"
+            ) from None
+    return out["state"], meta
+
+
+def _first_difference(a: dict, b: dict, prefix: str = "") -> str:
+    for k in sorted(set(a) | set(b)):
+        va, vb = a.get(k), b.get(k)
+        if isinstance(va, dict) and isinstance(vb, dict):
+            d = _first_difference(va, vb, f"{prefix}{k}.")
+            if d:
+                return d
+        elif va != vb:
+            return f"{prefix}{k}: checkpoint {va!r}, config {vb!r}"
+    return ""

@@ -1,0 +1,138 @@
+"""The ``asp-jax`` command line.
+
+``asp-jax train CONFIG [--seeds N] [--out DIR] [--set k=v ...]`` is the main job; ``--resume DIR``
+continues a run from its last checkpoint. ``config`` validates and prints a resolved config, ``envs``
+lists environments; ``eval``, ``plot`` and ``render`` read run directories.
+
+User errors (bad config, unreadable file, mismatched checkpoint) print one line to stderr and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from asp_jax.errors import UserError
+
+
+def _load_config(args):
+    from asp_jax import config as C
+
+    overrides = list(args.overrides)
+    if getattr(args, "seeds", None) is not None:
+        overrides.append(f"train.seeds={args.seeds}")
+    return C.load(args.config, overrides)
+
+
+def cmd_train(args) -> int:
+    from asp_jax import train
+
+    if args.resume is not None:
+        if args.config is not None or args.overrides or args.seeds is not None:
+            raise UserError("--resume DIR continues a run with its saved config; give no CONFIG, --set or --seeds")
+        summary = train.resume(args.resume, progress=not args.no_progress)
+    else:
+        if args.config is None:
+            raise UserError("train needs a CONFIG (or --resume DIR)")
+        cfg = _load_config(args)
+        summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots)
+    train.print_summary(summary)
+    return 0
+
+
+def cmd_config(args) -> int:
+    from asp_jax import config as C
+
+    if args.fields:
+        for name, default, allowed, doc in C.field_docs():
+            print(f"{name:32s} default={default!r:12s} {allowed:30s} {doc}")
+        return 0
+    if args.config is None:
+        raise UserError("config needs a CONFIG file (or --fields)")
+    print(C.dump(_load_config(args)), end="")
+    return 0
+
+
+def cmd_envs(args) -> int:
+    from asp_jax import envs
+
+    for name in envs.names():
+        print(name)
+    return 0
+
+
+def cmd_eval(args) -> int:
+    from asp_jax import evaluate
+
+    evaluate.main(args.run_dir, episodes=args.goals, out_json=args.json)
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from asp_jax import plots
+
+    for d in args.run_dirs:
+        if not (d / "metrics.csv").is_file():
+            raise UserError(f"{d}: no metrics.csv here; is this a run directory written by 'asp-jax train'?")
+    out = args.out or (args.run_dirs[0] / "plots")
+    for p in plots.plot_runs(list(args.run_dirs), out):
+        print(p)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="asp-jax",
+        description="Vectorised goal curricula (asymmetric self-play, random goals, HER) in JAX/MJX.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("train", help="train an experiment (all seeds in one compiled program)")
+    p.add_argument("config", type=Path, nargs="?", help="experiment YAML, e.g. configs/default.yaml")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a config field, e.g. --set td3.actor_lr=3e-4 (repeatable)")
+    p.add_argument("--seeds", type=int, help="number of seeds (overrides train.seeds)")
+    p.add_argument("--out", type=Path, help="run directory (default runs/<name>-<timestamp>)")
+    p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR from its last checkpoint")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar (log lines instead)")
+    p.add_argument("--no-plots", action="store_true", help="do not write plots at the end")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("config", help="validate a config and print it resolved")
+    p.add_argument("config", type=Path, nargs="?")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--fields", action="store_true", help="list every config field with its allowed values")
+    p.set_defaults(func=cmd_config, seeds=None)
+
+    p = sub.add_parser("envs", help="list registered environments")
+    p.set_defaults(func=cmd_envs)
+
+    p = sub.add_parser("eval", help="evaluate a trained run's checkpoint and print a table")
+    p.add_argument("run_dir", type=Path)
+    p.add_argument("--goals", type=int, default=20, help="goals per setting (default 20)")
+    p.add_argument("--json", type=Path, help="also write the table as JSON here")
+    p.set_defaults(func=cmd_eval)
+
+    p = sub.add_parser("plot", help="write PNG figures for one or more run directories")
+    p.add_argument("run_dirs", type=Path, nargs="+")
+    p.add_argument("--out", type=Path, help="folder for the PNGs (default FIRST_RUN/plots)")
+    p.set_defaults(func=cmd_plot)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except UserError as e:
+        print(f"asp-jax: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("asp-jax: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,133 @@
+"""Asymmetric self-play: Alice's episode, her rewards, dynamic windowing, behavioural cloning.
+
+Thesis Algorithms 1-2, §6.2-6.4 (eqs. 6.1-6.5), SPEC §3.
+
+Alice acts from ``s0`` on ``s || s0`` until STOP or her time limit. Choices made here, where the thesis
+leaves room:
+- STOP (eq. 6.5) is ``||a||_2 / action_dim < threshold`` on the clipped action, used with the time
+  rewards only; with the sparse reward Alice always plays her full (window-limited) episode.
+- The STOP decision is a step of Alice's trajectory (it carries her reward, so she can learn when to
+  stop) but is not executed in the env. ``t_A`` counts executed moves, as in Algorithm 2.
+- Alice's reward sits at her last decision; that step is terminal (no bootstrap).
+- ``t_B`` is Bob's number of steps, his time limit if he failed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from asp_jax.rollout import select
+
+
+@struct.dataclass
+class AliceTrajectory:
+    obs: jax.Array  # [T, 2*obs_dim]  s || s0, the policy input
+    action: jax.Array  # [T, act_dim]  the sampled (unclipped) action, for PPO's log-probs
+    log_prob: jax.Array  # [T]
+    value: jax.Array  # [T]
+    mask: jax.Array  # [T]  a decision was made at this step
+    moved: jax.Array  # [T]  the (clipped) action was executed in the env (not STOP)
+    env_obs: jax.Array  # [T, obs_dim]  s before the move (behavioural cloning)
+    env_action: jax.Array  # [T, act_dim]  clipped action executed
+    env_next_obs: jax.Array  # [T, obs_dim]
+    achieved_next: jax.Array  # [T, goal_dim]
+
+
+def is_stop(action: jax.Array, threshold: float | jax.Array) -> jax.Array:
+    """Eq. 6.5: the STOP signal encoded by a small action norm."""
+    return jnp.linalg.norm(action, axis=-1) / action.shape[-1] < threshold
+
+
+def alice_episode(
+    env,
+    act: Callable[[jax.Array, jax.Array], tuple[jax.Array, jax.Array, jax.Array]],
+    state0,
+    horizon: int,
+    window: jax.Array,
+    use_stop: bool,
+    stop_threshold: float | jax.Array,
+    key: jax.Array,
+) -> tuple[AliceTrajectory, jax.Array, jax.Array]:
+    """One episode of Alice. ``act(obs_in, key) -> (action, log_prob, value)``.
+
+    ``window`` (traced, <= horizon) is her current time limit (dynamic windowing, eq. 6.2).
+    Returns the trajectory, ``t_A`` and the goal ``g`` = achieved goal of her last state.
+    """
+    obs0 = state0.obs
+
+    def body(carry, inp):
+        s, alive = carry
+        t, k = inp
+        obs_in = jnp.concatenate([s.obs, obs0])
+        a, logp, v = act(obs_in, k)
+        a_env = jnp.clip(a, -1.0, 1.0)
+        decide = alive & (t < window)
+        stop = decide & use_stop & is_stop(a_env, stop_threshold)
+        move = decide & ~stop
+        s1 = env.step(s, a_env)
+        step = AliceTrajectory(
+            obs=obs_in, action=a, log_prob=logp, value=v, mask=decide, moved=move,
+            env_obs=s.obs, env_action=a_env, env_next_obs=s1.obs, achieved_next=env.achieved_goal(s1),
+        )
+        s_next = select(move, s1, s)
+        alive_next = move & ~s1.info["nan"]
+        return (s_next, alive_next), step
+
+    steps = (jnp.arange(horizon), jax.random.split(key, horizon))
+    (final, _), traj = jax.lax.scan(body, (state0, ~state0.info["nan"]), steps)
+    t_a = jnp.sum(traj.moved.astype(jnp.int32))
+    return traj, t_a, env.achieved_goal(final)
+
+
+def alice_reward(kind: str, t_a: jax.Array, t_b: jax.Array, bob_success: jax.Array) -> jax.Array:
+    """Alice's episode reward (§6.3): ``time`` eq. 6.4, ``time_bounded`` eq. 6.3, ``sparse`` eq. 6.1."""
+    t_a = t_a.astype(jnp.float32)
+    t_b = t_b.astype(jnp.float32)
+    if kind == "time":
+        return 0.01 * (t_b - t_a)
+    if kind == "time_bounded":
+        return jnp.maximum(0.0, 0.01 * (t_b - t_a))
+    if kind == "sparse":
+        return 1.0 - bob_success.astype(jnp.float32)
+    raise ValueError(f"unknown Alice reward {kind!r}")
+
+
+def last_step_rewards(mask: jax.Array, episode_reward: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """Algorithm 1: rewards ``(0, ..., 0, r_A)`` over the valid steps of ``mask`` [..., T].
+    Returns (rewards, terminal), both zero on an empty trajectory."""
+    n = jnp.sum(mask.astype(jnp.int32), axis=-1, keepdims=True)
+    last = (jnp.arange(mask.shape[-1]) == n - 1) & (n > 0)
+    return jnp.where(last, episode_reward[..., None], 0.0), last
+
+
+def update_window(window: jax.Array, bob_success: jax.Array, max_window: int) -> jax.Array:
+    """Eq. 6.2: +1 after Bob reached the goal, -1 (at least 1) after he failed; at most the static
+    horizon of Alice's scan."""
+    return jnp.where(bob_success, jnp.minimum(window + 1, max_window), jnp.maximum(window - 1, 1))
+
+
+def relabel_for_bc(env, traj: AliceTrajectory, goal: jax.Array) -> dict:
+    """Alice's executed moves relabelled with her goal ``g`` (behavioural cloning, Algorithm 1), as Bob's
+    transitions with the env's reward. The relabelled episode ends at its first success, as Bob's would.
+    Returns a dict of ``[T, ...]`` fields in the layout of Bob's replay (see ``asp_jax.train``)."""
+    success = env.is_success(traj.achieved_next, goal)  # [T]
+    succeeded_before = jnp.cumsum(success.astype(jnp.int32)) - success.astype(jnp.int32) > 0
+    mask = traj.moved & ~succeeded_before
+    horizon = mask.shape[0]
+    length = jnp.sum(mask.astype(jnp.int32))
+    return {
+        "obs": traj.env_obs,
+        "action": traj.env_action,
+        "reward": env.compute_reward(traj.achieved_next, goal),
+        "next_obs": traj.env_next_obs,
+        "terminal": success,
+        "goal": jnp.broadcast_to(goal, traj.achieved_next.shape),
+        "achieved_next": traj.achieved_next,
+        "ep_t": jnp.arange(horizon, dtype=jnp.int32),
+        "ep_len": jnp.full((horizon,), length, jnp.int32),
+        "mask": mask,
+    }

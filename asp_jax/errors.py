@@ -1,0 +1,5 @@
+"""Errors caused by the user's input. The CLI prints ``str(err)`` as one line and exits with status 2."""
+
+
+class UserError(Exception):
+    """Bad input: a config, a file, a run directory. The message names what and why."""

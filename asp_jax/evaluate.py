@@ -1,0 +1,55 @@
+"""Evaluation of Bob (thesis §7.1): success rate over goals from the target goal space, from the home pose,
+deterministic policy.
+
+``evaluate_bob`` is pure JAX and runs inside the compiled training program. Its goals come from
+``eval_key(seed, index)``, so the trainer's evaluation ``index`` can be reproduced from a checkpoint
+(``asp-jax eval`` does, and its test checks it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import jax
+import jax.numpy as jnp
+
+from asp_jax.rollout import bob_episode
+
+EVAL_STREAM = 0x5EED
+
+
+def eval_key(seed: jax.Array | int, index: jax.Array | int) -> jax.Array:
+    """The key of evaluation ``index`` of the run with ``seed``: independent of training randomness."""
+    return jax.random.fold_in(jax.random.fold_in(jax.random.PRNGKey(seed), EVAL_STREAM), index)
+
+
+def evaluate_bob(
+    env, policy: Callable[[jax.Array], jax.Array], key: jax.Array, n_goals: int, horizon: int,
+    init: str = "home",
+) -> dict[str, jax.Array]:
+    """Success rate, mean time to goal (over successes) and mean final distance on ``n_goals`` goals."""
+    k_goal, k_init, k_reset = jax.random.split(key, 3)
+    goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, n_goals))
+    if init == "home":
+        inits = jnp.broadcast_to(env.home_init(), (n_goals, env.init_dim))
+    elif init == "random":
+        inits = jax.vmap(env.sample_init)(jax.random.split(k_init, n_goals))
+    else:
+        raise ValueError(f"init must be 'home' or 'random', got {init!r}")
+    act = lambda obs_goal, _k: policy(obs_goal)
+
+    def one(k, init_q, goal):
+        s0 = env.reset(k, init=init_q, goal=goal)
+        _, res, _ = bob_episode(env, act, s0, goal, horizon, k)
+        return res
+
+    res = jax.vmap(one)(jax.random.split(k_reset, n_goals), inits, goals)
+    succ = res.success.astype(jnp.float32)
+    n_succ = jnp.sum(succ)
+    return {
+        "success": jnp.mean(succ),
+        "time_to_goal": jnp.where(n_succ > 0, jnp.sum(res.length * succ) / jnp.maximum(n_succ, 1), jnp.nan),
+        "final_distance": jnp.mean(res.final_distance),
+        "goals": goals,
+        "goal_success": res.success,
+    }

@@ -1,0 +1,452 @@
+"""Figures of training runs (SPEC §4 outputs; thesis Figs 6.2, 6.3, 7.1-7.3, 7.7, 7.8).
+
+Reads only a run directory's files (``config.yaml``, ``metrics.csv``, ``curriculum/goals_*.npz``), never
+the trainer, so it works on finished, running and copied runs alike:
+
+- success curves: evaluation success (20 goals from home, deterministic Bob) against episodes per seed
+  and against Bob's env steps per seed; Bob's training success; Alice's episode length (ASP runs);
+  the evaluation return of single-task runs. Each curve is the mean over seeds of per-seed moving
+  averages over 5 evaluations (centred; the thesis smooths over 5), the band ±1 std over seeds
+  (population std, 0 for one seed), the raw per-evaluation mean drawn faintly behind.
+- the curriculum (Figs 6.3, 7.3, 7.7): the goals Alice proposed, green where Bob reached them and red
+  where he did not, in frames of 1000 episodes; 1-D goals as goal against episode, 2-D goals one panel
+  per frame, 3-D goals a top (x-y) and a side (x-z) view per frame.
+
+Several run directories on one figure compare experiments; each keeps its colour across figures.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from matplotlib.ticker import FuncFormatter
+
+COLUMNS = (
+    "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
+    "alice_ep_len", "bob_ep_len", "alice_window", "eval_return", "td3_critic_loss", "td3_actor_loss",
+    "td3_q", "ppo_loss", "ppo_entropy",
+)
+REQUIRED = ("seed", "episode", "env_steps", "eval_success")
+SMOOTH = 5  # evaluations in the moving average (thesis)
+REACHED, MISSED = "#1a9641", "#d7191c"
+DPI = 120
+
+
+@dataclass
+class Run:
+    """One run directory, its metrics pivoted to ``table[column]``: [S seeds, N evaluations]."""
+
+    path: Path
+    label: str
+    name: str
+    env: str
+    dim: int | None
+    reward: str | None
+    curriculum: str
+    eval_goals: int | None
+    seeds: np.ndarray  # [S] seed ids as written in metrics.csv
+    episodes: np.ndarray  # [N] episodes per seed at each evaluation
+    table: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def n_seeds(self) -> int:
+        return len(self.seeds)
+
+    def legend(self) -> str:
+        return f"{self.label} (n={self.n_seeds} seed{'s' if self.n_seeds != 1 else ''})"
+
+
+# ---------------------------------------------------------------------------------------------------
+# Loading
+
+
+def _read_config(path: Path) -> dict:
+    """The resolved config as a plain dict; validated through ``asp_jax.config`` when it still loads."""
+    cfg_path = path / "config.yaml"
+    if not cfg_path.is_file():
+        return {}
+    try:
+        from asp_jax import config
+
+        return config.to_dict(config.load(cfg_path))
+    except Exception as err:  # an older/newer schema must not stop us from plotting its metrics
+        warnings.warn(f"{cfg_path}: not a valid config for this version ({err}); reading it as plain YAML",
+                      stacklevel=3)
+        data = yaml.safe_load(cfg_path.read_text())
+        return data if isinstance(data, dict) else {}
+
+
+def _read_metrics(csv_path: Path) -> dict[str, np.ndarray]:
+    if not csv_path.is_file():
+        raise FileNotFoundError(f"{csv_path}: no metrics.csv, so {csv_path.parent} is not a run directory "
+                                "written by the trainer (or it has not evaluated yet)")
+    with csv_path.open(newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        if header is None:
+            raise ValueError(f"{csv_path}: empty file, expected a header row with {', '.join(COLUMNS)}")
+        header = [h.strip() for h in header]
+        missing = [c for c in REQUIRED if c not in header]
+        if missing:
+            raise ValueError(f"{csv_path}: missing column(s) {', '.join(missing)}; header is {header}")
+        rows = []
+        for lineno, row in enumerate(reader, start=2):
+            if not row:
+                continue
+            if len(row) != len(header):
+                raise ValueError(
+                    f"{csv_path}, line {lineno}: {len(row)} fields, the header has {len(header)}")
+            try:
+                rows.append([float(v) if v.strip() else math.nan for v in row])
+            except ValueError:
+                raise ValueError(f"{csv_path}, line {lineno}: a value is not a number: {row}") from None
+    if not rows:
+        raise ValueError(f"{csv_path}: no evaluation rows yet (only a header)")
+    data = np.asarray(rows, dtype=np.float64)
+    cols = {h: data[:, i] for i, h in enumerate(header)}
+    return {c: cols.get(c, np.full(len(data), np.nan)) for c in dict.fromkeys(COLUMNS + tuple(header))}
+
+
+def load_run(path: str | Path, label: str | None = None) -> Run:
+    path = Path(path)
+    if not path.is_dir():
+        raise FileNotFoundError(f"{path}: run directory does not exist")
+    cols = _read_metrics(path / "metrics.csv")
+    cfg = _read_config(path)
+    seeds = np.unique(cols["seed"][np.isfinite(cols["seed"])])
+    episodes = np.unique(cols["episode"][np.isfinite(cols["episode"])])
+    si = np.searchsorted(seeds, cols["seed"])
+    ei = np.searchsorted(episodes, cols["episode"])
+    ok = np.isfinite(cols["seed"]) & np.isfinite(cols["episode"])
+    table = {}
+    for c, v in cols.items():
+        t = np.full((len(seeds), len(episodes)), np.nan)
+        t[si[ok], ei[ok]] = v[ok]  # a repeated (seed, episode) row, e.g. after a resume: the last one wins
+        table[c] = t
+    env, cur, tr = cfg.get("env", {}) or {}, cfg.get("curriculum", {}) or {}, cfg.get("train", {}) or {}
+    name = str(cfg.get("name") or path.name)
+    return Run(path=path, label=label or name, name=name, env=str(env.get("name", "?")),
+               dim=env.get("dim"), reward=env.get("reward"), curriculum=str(cur.get("name", "?")),
+               eval_goals=tr.get("eval_goals"), seeds=seeds, episodes=episodes, table=table)
+
+
+def load_runs(run_dirs: list[Path]) -> list[Run]:
+    """Loads runs with distinct legend labels: the config name, then the folder when names repeat."""
+    runs = [load_run(p) for p in run_dirs]
+    names = [r.name for r in runs]
+    for r in runs:
+        if names.count(r.name) > 1:
+            r.label = f"{r.name} [{r.path.name}]"
+    labels = [r.label for r in runs]
+    for i, r in enumerate(runs):
+        if labels.count(r.label) > 1:
+            r.label = f"{r.label} #{i + 1}"
+    return runs
+
+
+# ---------------------------------------------------------------------------------------------------
+# Curves
+
+
+def moving_average(y: np.ndarray, window: int = SMOOTH) -> np.ndarray:
+    """Centred NaN-aware moving average along the last axis; windows shrink at the ends."""
+    y = np.asarray(y, dtype=np.float64)
+    ok = np.isfinite(y)
+    pad = [(0, 0)] * (y.ndim - 1) + [(1, 0)]
+    csum = np.cumsum(np.pad(np.where(ok, y, 0.0), pad), axis=-1)
+    ccnt = np.cumsum(np.pad(ok.astype(np.float64), pad), axis=-1)
+    n = y.shape[-1]
+    lo = np.clip(np.arange(n) - window // 2, 0, n)
+    hi = np.clip(np.arange(n) + (window - 1 - window // 2) + 1, 0, n)
+    cnt = ccnt[..., hi] - ccnt[..., lo]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(cnt > 0, (csum[..., hi] - csum[..., lo]) / cnt, np.nan)
+
+
+def _nanstats(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns stay NaN
+        return np.nanmean(t, axis=0), np.nanstd(t, axis=0)
+
+
+def _human(v: float, _pos=None) -> str:
+    for div, suffix in ((1e9, "G"), (1e6, "M"), (1e3, "k")):
+        if abs(v) >= div:
+            return f"{v / div:.3g}{suffix}"
+    return f"{v:.3g}"
+
+
+def _colour(i: int) -> str:
+    return f"C{i % 10}"
+
+
+def _env_text(runs: list[Run]) -> str:
+    envs = sorted({r.env + (f" {r.dim}-D" if r.env == "pointmass" and r.dim else "")
+                   + (f", {r.reward} reward" if r.reward and r.env != "pendulum" else "") for r in runs})
+    return "; ".join(envs)
+
+
+def _curve_figure(runs: list[Run], column: str, out: Path, *, title: str, ylabel: str,
+                  x: str = "episode", unit_interval: bool = False, extra: str | None = None,
+                  extra_label: str = "") -> Path | None:
+    """Mean ± std over seeds of ``column`` for every run with data; None when no run has any."""
+    have = [(i, r) for i, r in enumerate(runs) if np.isfinite(r.table[column]).any()]
+    if not have:
+        return None
+    fig = Figure(figsize=(8.5, 5.2), layout="constrained")
+    ax = fig.add_subplot()
+    for i, r in have:
+        c = _colour(i)
+        xs = r.episodes if x == "episode" else _nanstats(r.table["env_steps"])[0]
+        raw_mean, _ = _nanstats(r.table[column])
+        sm_mean, sm_std = _nanstats(moving_average(r.table[column]))
+        keep = np.isfinite(xs) & np.isfinite(sm_mean)
+        if not keep.any():
+            continue
+        xs, raw_mean, sm_mean, sm_std = xs[keep], raw_mean[keep], sm_mean[keep], sm_std[keep]
+        lo, hi = sm_mean - sm_std, sm_mean + sm_std
+        if unit_interval:
+            lo, hi = np.clip(lo, 0, 1), np.clip(hi, 0, 1)
+        ax.plot(xs, raw_mean, color=c, alpha=0.3, lw=0.8, marker=".", ms=4, zorder=1)
+        ax.fill_between(xs, lo, hi, color=c, alpha=0.18, lw=0, zorder=2)
+        ax.plot(xs, sm_mean, color=c, lw=2.2, marker="o" if len(xs) < 3 else None, label=r.legend(), zorder=3)
+        if extra is not None and np.isfinite(r.table[extra]).any():
+            ex = moving_average(r.table[extra])
+            ax.plot(xs, _nanstats(ex)[0][keep], color=c, lw=1.5, ls="--", zorder=3)
+    handles, _ = ax.get_legend_handles_labels()
+    handles += [Line2D([], [], color="0.4", alpha=0.35, lw=0.8, marker=".", label="raw mean per evaluation"),
+                Patch(color="0.4", alpha=0.25, label="±1 std over seeds")]
+    if extra is not None:
+        handles.append(Line2D([], [], color="0.4", lw=1.5, ls="--", label=extra_label))
+    ax.legend(handles=handles, fontsize=8.5, loc="best", framealpha=0.85)
+    fig.suptitle(title, fontsize=13)
+    ax.set_title(f"{_env_text(runs)} — mean over seeds of a moving average over {SMOOTH} evaluations",
+                 fontsize=9, color="0.3")
+    ax.set_xlabel("episodes per seed" if x == "episode"
+                  else "Bob's environment steps per seed (mean over seeds)")
+    ax.set_ylabel(ylabel)
+    ax.xaxis.set_major_formatter(FuncFormatter(_human))
+    if unit_interval:
+        ax.set_ylim(-0.02, 1.02)
+    ax.grid(alpha=0.3)
+    fig.savefig(out, dpi=DPI)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------
+# Curriculum
+
+
+def load_curriculum(path: Path) -> dict[str, np.ndarray] | None:
+    """All ``curriculum/goals_*.npz`` chunks of a run in episode order; None if there are none."""
+    files = sorted((path / "curriculum").glob("goals_*.npz"))
+    if not files:
+        return None
+    parts: dict[str, list[np.ndarray]] = {"episode": [], "goal": [], "success": [], "from_alice": []}
+    for f in files:
+        with np.load(f) as z:
+            missing = [k for k in parts if k not in z.files]
+            if missing:
+                raise ValueError(f"{f}: missing array(s) {', '.join(missing)}; it has {z.files}")
+            ep, goal = z["episode"], z["goal"]
+            if goal.ndim == 2:  # [S, E] scalar goals
+                goal = goal[..., None]
+            if goal.ndim != 3 or goal.shape[1] != ep.shape[0] or z["success"].shape != goal.shape[:2] \
+                    or z["from_alice"].shape != goal.shape[:2]:
+                raise ValueError(
+                    f"{f}: expected episode [E], goal [S, E, D], success and from_alice [S, E]; got "
+                    f"{ep.shape}, {goal.shape}, {z['success'].shape}, {z['from_alice'].shape}")
+            for k, v in (("episode", ep), ("goal", goal), ("success", z["success"]),
+                         ("from_alice", z["from_alice"])):
+                parts[k].append(v)
+    try:
+        out = {"episode": np.concatenate(parts["episode"])}
+        out.update({k: np.concatenate(parts[k], axis=1) for k in ("goal", "success", "from_alice")})
+    except ValueError as err:
+        raise ValueError(f"{path / 'curriculum'}: chunks disagree in seeds or goal size: {err}") from None
+    order = np.argsort(out["episode"], kind="stable")
+    return {"episode": out["episode"][order],
+            **{k: out[k][:, order] for k in ("goal", "success", "from_alice")}}
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", text).strip("_") or "run"
+
+
+def _limits(v: np.ndarray) -> tuple[float, float]:
+    lo, hi = float(np.min(v)), float(np.max(v))
+    pad = 0.06 * max(hi - lo, 1e-3)
+    return lo - pad, hi + pad
+
+
+def _scatter(ax, pts: np.ndarray, ok: np.ndarray, rng: np.random.Generator, max_points: int) -> None:
+    if len(pts) > max_points:
+        keep = np.sort(rng.choice(len(pts), max_points, replace=False))
+        pts, ok = pts[keep], ok[keep]
+    ax.scatter(pts[ok, 0], pts[ok, 1], s=9, c=REACHED, marker="o", alpha=0.55, lw=0)
+    ax.scatter(pts[~ok, 0], pts[~ok, 1], s=12, c=MISSED, marker="x", alpha=0.7, lw=0.9)
+
+
+def curriculum_figure(run: Run, out: Path, *, seed_index: int = 0, frame_episodes: int = 1000,
+                      max_frames: int = 8, max_points: int = 3000) -> Path | None:
+    """Alice's goals of one seed, coloured by Bob's success; None when the run has no Alice goals."""
+    cur = load_curriculum(run.path)
+    if cur is None:
+        return None
+    n_seeds = cur["goal"].shape[0]
+    s = min(seed_index, n_seeds - 1)
+    mask = cur["from_alice"][s].astype(bool)
+    if not mask.any():
+        return None
+    ep, goal, ok = cur["episode"][mask], cur["goal"][s][mask].astype(np.float64), cur["success"][s][mask]
+    ok = ok.astype(bool)
+    d = goal.shape[-1]
+    if d > 3:
+        warnings.warn(f"{run.path}: {d}-D goals; drawing the first 3 coordinates", stacklevel=2)
+        goal, d = goal[:, :3], 3
+    unit = " (m)" if run.env == "ur3e" else ""
+    rng = np.random.default_rng(0)
+    seed_id = int(run.seeds[s]) if s < run.n_seeds else s
+    head = (f"Curriculum of {run.label}: goals proposed by Alice, seed {seed_id} ({s + 1} of {n_seeds})\n"
+            f"green o: Bob reached the goal, red x: he did not — {_env_text([run])}")
+    legend = [Line2D([], [], color=REACHED, marker="o", ls="", label="reached by Bob"),
+              Line2D([], [], color=MISSED, marker="x", ls="", label="not reached")]
+    if d == 1:
+        fig = Figure(figsize=(9, 4.8), layout="constrained")
+        ax = fig.add_subplot()
+        _scatter(ax, np.stack([ep, goal[:, 0]], 1), ok, rng, max(max_points, 20000))
+        ax.set_xlabel("episode (per seed)")
+        ax.set_ylabel(f"goal position{unit}")
+        ax.xaxis.set_major_formatter(FuncFormatter(_human))
+        ax.grid(alpha=0.3)
+        fig.legend(handles=legend, loc="outside lower center", ncol=2, fontsize=9)
+        ax.set_title(f"{int(ok.sum())}/{len(ok)} reached ({100 * ok.mean():.0f}%)", fontsize=9, color="0.3")
+        fig.suptitle(head, fontsize=11)
+        fig.savefig(out, dpi=DPI)
+        return out
+    frame = ep // frame_episodes
+    present = np.unique(frame)
+    shown = present[np.unique(np.round(np.linspace(0, len(present) - 1, min(max_frames, len(present))))
+                            .astype(int))]
+    views = [(0, 1, "top view")] if d == 2 else [(0, 1, "top view (x-y)"), (0, 2, "side view (x-z)")]
+    names = "xyz"
+    lims = [_limits(goal[:, i]) for i in range(d)]
+    span = [hi - lo for lo, hi in lims]
+    nblock = math.ceil(len(shown) / 4)
+    ncol = math.ceil(len(shown) / nblock)  # balanced rows: 5 frames are 3 + 2, not 4 + 1
+    # equal-aspect panels: each row's height follows its view's vertical span, so nothing is squashed
+    ratios = [float(np.clip(span[b] / span[a], 0.3, 3.0)) for a, b, _ in views] * nblock
+    fig = Figure(figsize=(3.2 * ncol + 0.4, 3.2 * sum(ratios) + 0.6 * len(ratios) + 1.4),
+                 layout="constrained")
+    axes = fig.subplots(len(ratios), ncol, squeeze=False, gridspec_kw={"height_ratios": ratios})
+    for ax in axes.flat:
+        ax.set_visible(False)
+    for k, f in enumerate(shown):
+        sel = frame == f
+        e0, e1 = int(f * frame_episodes), int(f * frame_episodes + frame_episodes - 1)
+        e1 = min(e1, int(ep[sel].max())) if f == present[-1] else e1
+        for v, (a, b, vname) in enumerate(views):
+            ax = axes[(k // ncol) * len(views) + v, k % ncol]
+            ax.set_visible(True)
+            _scatter(ax, goal[sel][:, [a, b]], ok[sel], rng, max_points)
+            ax.plot([0], [0], "k+", ms=9, mew=1.5)
+            ax.set_xlim(*lims[a])
+            ax.set_ylim(*lims[b])
+            ax.set_aspect("equal", adjustable="box")
+            ax.set_xlabel(names[a] + unit, fontsize=8)
+            ax.set_ylabel(names[b] + unit, fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.grid(alpha=0.3)
+            if v == 0:
+                n, r = int(sel.sum()), int(ok[sel].sum())
+                ax.set_title(f"({chr(97 + k)}) episodes {e0}–{e1}\n{r}/{n} reached ({100 * r / n:.0f}%)"
+                             + (f" — {vname}" if d == 3 else ""), fontsize=8.5)
+            else:
+                ax.set_title(vname, fontsize=8)
+    legend.append(Line2D([], [], color="k", marker="+", ls="", label="origin"))
+    fig.legend(handles=legend, loc="outside lower center", ncol=3, fontsize=9)
+    fig.suptitle(head + f"\nframes of {frame_episodes} episodes: {len(shown)} of {len(present)} shown",
+                 fontsize=10.5)
+    fig.savefig(out, dpi=DPI)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------
+# Entry points
+
+
+def plot_runs(run_dirs: list[Path], out_dir: Path, *, curriculum_seed: int = 0,
+              frame_episodes: int = 1000, max_frames: int = 8) -> list[Path]:
+    """Writes the PNG figures of one or several runs (compared on shared axes) into ``out_dir``.
+
+    Returns the paths written. Figures without data in any run (e.g. Alice's episode length when no
+    run is ASP) are not written.
+    """
+    if not run_dirs:
+        raise ValueError("plot_runs: no run directories given")
+    runs = load_runs([Path(p) for p in run_dirs])
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    goals = {r.eval_goals for r in runs}
+    n_goals = f"{goals.pop()} goals" if len(goals) == 1 and None not in goals else "goals"
+    eval_title = (f"Evaluation success rate ({n_goals} from the target goal space, from home, "
+                  "deterministic Bob)")
+    written = [
+        _curve_figure(runs, "eval_success", out_dir / "eval_success_vs_episodes.png", title=eval_title,
+                      ylabel="success rate (fraction of goals reached)", unit_interval=True),
+        _curve_figure(runs, "eval_success", out_dir / "eval_success_vs_env_steps.png", title=eval_title,
+                      ylabel="success rate (fraction of goals reached)", x="env_steps", unit_interval=True),
+        _curve_figure(runs, "train_success", out_dir / "train_success.png",
+                      title="Bob's training success (goals he trained on since the previous evaluation)",
+                      ylabel="success rate on training goals", unit_interval=True),
+        _curve_figure([r for r in runs if r.curriculum == "asp"] or [], "alice_ep_len",
+                      out_dir / "alice_episode_length.png",
+                      title="Alice's episode length (asymmetric self-play runs)",
+                      ylabel="Alice's mean episode length (env steps)", extra="alice_window",
+                      extra_label="Alice's time limit (window, mean over slots)"),
+        _curve_figure(runs, "eval_return", out_dir / "eval_return.png",
+                      title="Evaluation return (single-task runs)", ylabel="return per episode"),
+    ]
+    for r in runs:
+        written.append(curriculum_figure(r, out_dir / f"curriculum_{_slug(r.label)}.png",
+                                         seed_index=curriculum_seed, frame_episodes=frame_episodes,
+                                         max_frames=max_frames))
+    return [p for p in written if p is not None]
+
+
+def summary_table(run_dirs: list[Path]) -> list[dict]:
+    """Per run: final evaluation success (and return) mean/std over seeds, at each seed's last evaluation."""
+    rows = []
+    for r in load_runs([Path(p) for p in run_dirs]):
+        row: dict = {"label": r.label, "run_dir": str(r.path), "env": r.env, "curriculum": r.curriculum,
+                     "seeds": r.n_seeds}
+        # each seed's last evaluation with a finite success (or return, for single-task runs)
+        main = "eval_success" if np.isfinite(r.table["eval_success"]).any() else "eval_return"
+        for col, key in (("eval_success", "eval_success"), ("eval_return", "eval_return"),
+                         ("env_steps", main), ("episode", main)):
+            last = np.full(r.n_seeds, np.nan)
+            for s in range(r.n_seeds):
+                idx = np.flatnonzero(np.isfinite(r.table[key][s]) & np.isfinite(r.table[col][s]))
+                if len(idx):
+                    last[s] = r.table[col][s, idx[-1]]
+            mean, std = (float(v[0]) for v in _nanstats(last[:, None]))
+            if col in ("eval_success", "eval_return"):
+                row[f"{col}_mean"], row[f"{col}_std"] = mean, std
+            else:
+                row[col] = mean
+        rows.append(row)
+    return rows
+
+
+__all__ = ["Run", "curriculum_figure", "load_curriculum", "load_run", "load_runs", "moving_average",
+           "plot_runs", "summary_table"]

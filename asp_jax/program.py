@@ -1,0 +1,268 @@
+"""The compiled training program for goal curricula (thesis Algorithms 1-3, SPEC §3-§4).
+
+One seed's state is a :class:`SeedState`; ``jax.vmap`` over seeds turns the per-seed functions into one
+program that trains S seeds at once. ``chunk`` runs ``iterations_per_chunk`` iterations with
+``lax.scan`` and then one evaluation, with no host round trip.
+
+Vectorisation semantics (SPEC §4):
+- Each seed runs B = ``train.num_envs`` parallel slots. One *iteration* is one full episode per slot:
+  Alice from s0 (ASP), then Bob from the same s0. Episode counts are episodes per seed: B per iteration.
+- Alice's PPO update uses the iteration's B trajectories (``ppo.epochs`` epochs, ``ppo.num_minibatches``
+  minibatches). With several Alices, Alice ``iteration mod num_alices`` plays all B slots of an iteration.
+- Bob's gradient updates per iteration: ``train_freq x B x updates_ratio`` for ``train_freq_unit:
+  episode``; ``train_freq x (Bob's steps this iteration) x updates_ratio`` for ``step`` (a traced count).
+  Updates start once the buffer holds ``max(batch_size, learning_starts)`` transitions.
+- Dynamic windowing keeps one window per slot, moved by +-1 after each of that slot's episodes (eq. 6.2),
+  starting at Alice's time limit.
+- Random goal every k-th episode: episode e (counted per seed from 1) with ``e mod k == 0`` gets a goal
+  from the target sampler; Alice's trajectory of that slot is left out of her update and of BC.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from asp_jax import replay
+from asp_jax.agents import ppo, td3
+from asp_jax.config import Config
+from asp_jax.curricula import asp, her
+from asp_jax.envs import make_from_config
+from asp_jax.evaluate import eval_key, evaluate_bob
+from asp_jax.rollout import bob_episode
+
+
+@struct.dataclass
+class SeedState:
+    key: jax.Array
+    bob: Any  # td3.TD3State
+    alice: Any  # ppo state with a leading [num_alices] axis, or None
+    buffer: replay.ReplayState
+    window: jax.Array  # [B] int32, Alice's time limit per slot (dynamic windowing)
+    iteration: jax.Array  # int32, iterations done
+    env_steps: jax.Array  # int32, Bob's env steps so far
+    alice_env_steps: jax.Array  # int32
+    evaluations: jax.Array  # int32, evaluations done
+
+
+def bob_example(env) -> dict:
+    """One row of Bob's replay: raw obs and goal kept apart so HER can swap the goal."""
+    f = jnp.float32
+    return {
+        "obs": jnp.zeros(env.obs_dim, f), "action": jnp.zeros(env.action_dim, f), "reward": jnp.zeros((), f),
+        "next_obs": jnp.zeros(env.obs_dim, f), "terminal": jnp.zeros((), bool),
+        "goal": jnp.zeros(env.goal_dim, f), "achieved_next": jnp.zeros(env.goal_dim, f),
+        "ep_t": jnp.zeros((), jnp.int32), "ep_len": jnp.zeros((), jnp.int32),
+    }
+
+
+def to_td3_batch(rows: dict) -> td3.Transition:
+    """Bob's input is s || g."""
+    return td3.Transition(
+        obs=jnp.concatenate([rows["obs"], rows["goal"]], -1), action=rows["action"], reward=rows["reward"],
+        next_obs=jnp.concatenate([rows["next_obs"], rows["goal"]], -1), terminal=rows["terminal"],
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class Program:
+    cfg: Config
+    env: Any
+    bob_spec: Any
+    alice_spec: Any  # None unless ASP
+
+    @classmethod
+    def build(cls, cfg: Config) -> Program:
+        env = make_from_config(cfg.env)
+        bob = td3.from_config(cfg.td3, env.obs_dim + env.goal_dim, env.action_dim)
+        alice = ppo.from_config(cfg.ppo, 2 * env.obs_dim, env.action_dim) if cfg.curriculum.name == "asp" else None
+        return cls(cfg, env, bob, alice)
+
+    # -- sizes ------------------------------------------------------------------------------------
+    @property
+    def num_envs(self) -> int:
+        return self.cfg.train.num_envs
+
+    @property
+    def iterations_per_chunk(self) -> int:
+        return self.cfg.train.eval_every // self.cfg.train.num_envs
+
+    @property
+    def num_chunks(self) -> int:
+        return -(-self.cfg.train.episodes // self.cfg.train.eval_every)
+
+    def buffer_bytes(self) -> int:
+        return replay.memory_bytes(self.cfg.td3.buffer_size, bob_example(self.env))
+
+    # -- init -------------------------------------------------------------------------------------
+    def init(self, seed: jax.Array) -> SeedState:
+        key = jax.random.PRNGKey(seed)
+        key, k_bob, k_alice = jax.random.split(key, 3)
+        alice = None
+        if self.alice_spec is not None:
+            keys = jax.random.split(k_alice, self.cfg.curriculum.num_alices)
+            alice = jax.vmap(lambda k: ppo.init(self.alice_spec, k))(keys)
+        zero = jnp.zeros((), jnp.int32)
+        return SeedState(
+            key=key,
+            bob=td3.init(self.bob_spec, k_bob),
+            alice=alice,
+            buffer=replay.init(self.cfg.td3.buffer_size, bob_example(self.env), check=False),
+            window=jnp.full((self.num_envs,), self.cfg.ppo.max_steps, jnp.int32),
+            iteration=zero, env_steps=zero, alice_env_steps=zero, evaluations=zero,
+        )
+
+    # -- one iteration ----------------------------------------------------------------------------
+    def _initial_states(self, key: jax.Array) -> jax.Array:
+        env, B = self.env, self.num_envs
+        if self.cfg.env.init == "random" or self.cfg.curriculum.random_init:
+            return jax.vmap(env.sample_init)(jax.random.split(key, B))
+        return jnp.broadcast_to(env.home_init(), (B, env.init_dim))
+
+    def iteration(self, st: SeedState, _=None) -> tuple[SeedState, dict]:
+        cfg, env, B = self.cfg, self.env, self.num_envs
+        cur = cfg.curriculum
+        key, k_init, k_goal, k_reset, k_alice, k_bob, k_ppo, k_upd = jax.random.split(st.key, 8)
+        inits = self._initial_states(k_init)
+        random_goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, B))
+        reset_keys = jax.random.split(k_reset, B)
+        metrics: dict[str, jax.Array] = {}
+
+        # ALICE PROPOSES GOALS (ASP only)
+        if self.alice_spec is not None:
+            alice_id = st.iteration % cur.num_alices
+            alice = jax.tree.map(lambda x: x[alice_id], st.alice)
+            s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
+            act_a = lambda o, k: ppo.act(self.alice_spec, alice, o, k)
+            window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
+            use_stop = cur.alice_reward in ("time", "time_bounded")
+            traj_a, t_a, g_alice = jax.vmap(
+                lambda s, w, k: asp.alice_episode(env, act_a, s, cfg.ppo.max_steps, w, use_stop,
+                                                  cur.stop_threshold, k)
+            )(s0, window, jax.random.split(k_alice, B))
+            episode = st.iteration * B + jnp.arange(B) + 1
+            if cur.random_goal_every > 0:
+                from_alice = episode % cur.random_goal_every != 0
+            else:
+                from_alice = jnp.ones((B,), bool)
+            goals = jnp.where(from_alice[:, None], g_alice, random_goals)
+        else:
+            goals, from_alice = random_goals, jnp.zeros((B,), bool)
+
+        # BOB TRIES TO REACH THEM
+        s_bob = jax.vmap(lambda k, q, g: env.reset(k, init=q, goal=g))(reset_keys, inits, goals)
+        act_b = lambda o, k: td3.act(self.bob_spec, st.bob, o, k)
+        traj_b, res_b, _ = jax.vmap(
+            lambda s, g, k: bob_episode(env, act_b, s, g, cfg.td3.max_steps, k)
+        )(s_bob, goals, jax.random.split(k_bob, B))
+        rows = {
+            "obs": traj_b.obs, "action": traj_b.action, "reward": traj_b.reward, "next_obs": traj_b.next_obs,
+            "terminal": traj_b.terminal, "goal": jnp.broadcast_to(goals[:, None], traj_b.achieved_next.shape),
+            "achieved_next": traj_b.achieved_next,
+            "ep_t": jnp.broadcast_to(jnp.arange(cfg.td3.max_steps, dtype=jnp.int32), traj_b.mask.shape),
+            "ep_len": jnp.broadcast_to(res_b.length[:, None], traj_b.mask.shape),
+        }
+        buffer = replay.add_trajectories(st.buffer, rows, traj_b.mask)
+        bob_steps = jnp.sum(res_b.length)
+
+        # ALICE LEARNS; BEHAVIOURAL CLONING; DYNAMIC WINDOW
+        alice_state, window = st.alice, st.window
+        alice_steps = jnp.zeros((), jnp.int32)
+        if self.alice_spec is not None:
+            r_a = asp.alice_reward(cur.alice_reward, t_a, res_b.length, res_b.success)
+            mask_a = traj_a.mask & from_alice[:, None]
+            rewards, terminal = asp.last_step_rewards(mask_a, r_a)
+            batch = ppo.Rollout(
+                obs=traj_a.obs, action=traj_a.action, log_prob=traj_a.log_prob, value=traj_a.value,
+                reward=rewards, terminal=terminal, mask=mask_a,
+                bootstrap_value=jnp.zeros(mask_a.shape, jnp.float32),
+            )
+            new_alice, m_ppo = ppo.update(self.alice_spec, alice, batch, k_ppo)
+            alice_state = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), st.alice, new_alice)
+            if cur.dynamic_window:
+                moved = asp.update_window(st.window, res_b.success, cfg.ppo.max_steps)
+                window = jnp.where(from_alice, moved, st.window)
+            if cur.behaviour_cloning:
+                bc = jax.vmap(lambda tr, g: asp.relabel_for_bc(env, tr, g))(traj_a, goals)
+                bc_mask = bc.pop("mask") & (from_alice & ~res_b.success)[:, None]
+                buffer = replay.add_trajectories(buffer, bc, bc_mask)
+                metrics["bc_transitions"] = jnp.sum(bc_mask)
+            alice_steps = jnp.sum(jnp.where(from_alice, t_a, 0))
+            n_alice = jnp.maximum(jnp.sum(from_alice), 1)
+            metrics |= {
+                "alice_ep_len": jnp.sum(jnp.where(from_alice, t_a, 0)) / n_alice,
+                "alice_reward": jnp.sum(jnp.where(from_alice, r_a, 0.0)) / n_alice,
+                "alice_window": jnp.mean(window.astype(jnp.float32)),
+                "ppo_loss": m_ppo["pg_loss"], "ppo_value_loss": m_ppo["v_loss"], "ppo_entropy": m_ppo["entropy"],
+            }
+
+        # BOB LEARNS
+        bob, m_td3 = self._bob_updates(st.bob, buffer, k_upd, bob_steps)
+        metrics |= {
+            "train_success": jnp.mean(res_b.success.astype(jnp.float32)),
+            "bob_ep_len": jnp.mean(res_b.length.astype(jnp.float32)),
+            "goal": goals, "success": res_b.success, "from_alice": from_alice,
+        } | m_td3
+        st = st.replace(
+            key=key, bob=bob, alice=alice_state, buffer=buffer, window=window, iteration=st.iteration + 1,
+            env_steps=st.env_steps + bob_steps, alice_env_steps=st.alice_env_steps + alice_steps,
+        )
+        return st, metrics
+
+    def _num_updates(self, bob_steps: jax.Array) -> jax.Array:
+        t, B = self.cfg.td3, self.num_envs
+        per = B if t.train_freq_unit == "episode" else bob_steps
+        return jnp.round(t.train_freq * self.cfg.train.updates_ratio * per).astype(jnp.int32)
+
+    def _sample(self, buffer, key: jax.Array) -> dict:
+        n = self.bob_spec.batch_size
+        cur = self.cfg.curriculum
+        if cur.name == "her" and cur.her_k > 0:
+            return her.sample(self.env, buffer, key, n, cur.her_k, cur.her_strategy)
+        return replay.sample(buffer, key, n)
+
+    def _bob_updates(self, bob, buffer, key: jax.Array, bob_steps: jax.Array) -> tuple[Any, dict]:
+        ready = buffer.size >= max(self.bob_spec.batch_size, self.cfg.td3.learning_starts)
+        n = jnp.where(ready, self._num_updates(bob_steps), 0)
+
+        def body(i, carry):
+            bob, acc = carry
+            k_s, k_u = jax.random.split(jax.random.fold_in(key, i))
+            bob, m = td3.update(self.bob_spec, bob, to_td3_batch(self._sample(buffer, k_s)), k_u)
+            acc = jax.tree.map(lambda a, b: a + b, acc, _td3_metrics(m))
+            return bob, acc
+
+        zeros = {"td3_critic_loss": 0.0, "td3_actor_loss": 0.0, "td3_q": 0.0}
+        zeros = jax.tree.map(lambda z: jnp.zeros((), jnp.float32), zeros)
+        bob, acc = jax.lax.fori_loop(0, n, body, (bob, zeros))
+        denom = jnp.maximum(n, 1).astype(jnp.float32)
+        out = {k: jnp.where(n > 0, v / denom, jnp.nan) for k, v in acc.items()}
+        out["td3_updates"] = n
+        return bob, out
+
+    # -- evaluation and chunks --------------------------------------------------------------------
+    def evaluate(self, st: SeedState, seed: jax.Array, index: jax.Array) -> dict:
+        policy = lambda o: td3.act(self.bob_spec, st.bob, o)
+        return evaluate_bob(
+            self.env, policy, eval_key(seed, index), self.cfg.train.eval_goals, self.cfg.td3.max_steps
+        )
+
+    def chunk(self, st: SeedState, seed: jax.Array) -> tuple[SeedState, dict]:
+        """``iterations_per_chunk`` iterations, then one evaluation. Metrics come back stacked [I, ...]."""
+        st, metrics = jax.lax.scan(self.iteration, st, None, length=self.iterations_per_chunk)
+        ev = self.evaluate(st, seed, st.evaluations)
+        st = st.replace(evaluations=st.evaluations + 1)
+        return st, {"iter": metrics, "eval": ev, "env_steps": st.env_steps,
+                    "alice_env_steps": st.alice_env_steps, "episodes": st.iteration * self.num_envs}
+
+
+def _td3_metrics(m: dict) -> dict:
+    return {
+        "td3_critic_loss": jnp.asarray(m.get("critic_loss", jnp.nan), jnp.float32),
+        "td3_actor_loss": jnp.asarray(m.get("actor_loss", jnp.nan), jnp.float32),
+        "td3_q": jnp.asarray(m.get("q", m.get("q_mean", jnp.nan)), jnp.float32),
+    }

@@ -1,0 +1,307 @@
+"""The host loop: compiles the program once, runs it chunk by chunk, and between chunks logs metrics,
+writes the curriculum, checkpoints and updates the progress bar.
+
+Run directory (``asp-jax train CONFIG --out DIR``)::
+
+    config.yaml            the resolved config (what ``--resume`` runs)
+    versions.json          package versions and the machine
+    metrics.csv            one row per seed and evaluation (columns: ``METRIC_COLUMNS``)
+    curriculum/goals_<first episode>.npz   per chunk: episode [E], goal [S, E, goal_dim], success [S, E],
+                           from_alice [S, E]
+    checkpoints/<chunk>/   orbax checkpoints (state and meta)
+    summary.json           final results
+    plots/                 figures (``asp-jax plot``)
+
+Resume: ``resume(DIR)`` restores the latest checkpoint, drops the metric rows and curriculum files
+written after it, and continues; the result equals an uninterrupted run (tested).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import platform
+import time
+from datetime import datetime
+from importlib import metadata
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from asp_jax import checkpoint, replay
+from asp_jax import config as C
+from asp_jax.errors import UserError
+from asp_jax.files import atomic_save_npz, atomic_write_json, atomic_write_text, read_text
+
+METRIC_COLUMNS = [
+    "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
+    "alice_ep_len", "bob_ep_len", "alice_window", "eval_return", "td3_critic_loss", "td3_actor_loss", "td3_q",
+    "ppo_loss", "ppo_entropy", "eval_time_to_goal", "eval_final_distance", "alice_reward", "td3_updates",
+    "ppo_value_loss",
+]
+PACKAGES = ["asp_jax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "brax", "optax", "flax", "chex", "orbax-checkpoint"]
+
+
+class RunError(UserError):
+    """A run that cannot start or continue (existing directory, mismatched checkpoint): one line."""
+
+
+def versions() -> dict:
+    out = {}
+    for p in PACKAGES:
+        try:
+            out[p] = metadata.version(p)
+        except metadata.PackageNotFoundError:
+            out[p] = None
+    from asp_jax import _runtime
+
+    out |= {"python": platform.python_version(), "machine": platform.machine(), "processor": platform.processor(),
+            "devices": [str(d) for d in jax.devices()], "xla_cpu_fusion_emitters_disabled":
+            _runtime.fusion_emitters_disabled()}
+    return out
+
+
+def default_run_dir(cfg: C.Config) -> Path:
+    return Path("runs") / f"{cfg.name}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+
+
+# ---------------------------------------------------------------------------------------------------
+
+
+def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots: bool = True) -> dict:
+    """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary."""
+    if cfg.curriculum.name == "none":
+        from asp_jax import train_single
+
+        out_dir = Path(out_dir or default_run_dir(cfg))
+        _prepare_dir(out_dir, cfg)
+        return train_single.train_single(cfg, out_dir, cfg.train.seeds)
+    out_dir = Path(out_dir or default_run_dir(cfg))
+    _prepare_dir(out_dir, cfg)
+    from asp_jax.program import Program, bob_example
+
+    prog = Program.build(cfg)
+    replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds)
+    seeds = seed_array(cfg)
+    state = jax.jit(jax.vmap(prog.init))(seeds)
+    return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots)
+
+
+def resume(run_dir: Path, progress: bool = True, plots: bool = True) -> dict:
+    run_dir = Path(run_dir)
+    cfg_path = run_dir / "config.yaml"
+    if not cfg_path.is_file():
+        raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
+    cfg = C.load(cfg_path)
+    if cfg.curriculum.name == "none":
+        raise RunError(f"{run_dir}: resuming single-task runs (curriculum none) is not supported")
+    from asp_jax.program import Program
+
+    prog = Program.build(cfg)
+    seeds = seed_array(cfg)
+    like = jax.eval_shape(jax.vmap(prog.init), seeds)
+    try:
+        state, meta = checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg))
+    except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
+        raise RunError(str(e)) from None
+    chunk = int(meta["chunk"])
+    episodes_done = chunk * cfg.train.eval_every
+    _truncate_outputs(run_dir, episodes_done)
+    return _loop(prog, state, seeds, run_dir, start_chunk=chunk, progress=progress, plots=plots,
+                 wall_offset=float(meta.get("wall_time", 0.0)))
+
+
+def seed_array(cfg: C.Config) -> jax.Array:
+    return jnp.arange(cfg.train.seeds, dtype=jnp.int32) + cfg.train.seed
+
+
+def _prepare_dir(out_dir: Path, cfg: C.Config) -> None:
+    if (out_dir / "metrics.csv").exists() or (out_dir / "checkpoints").exists():
+        raise RunError(f"{out_dir}: already holds a run; use --resume {out_dir} or another --out")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out_dir / "config.yaml", C.dump(cfg))
+    atomic_write_json(out_dir / "versions.json", versions())
+
+
+def compile_chunk(prog, state, seeds):
+    """AOT-compiles the vmapped chunk once; the compiled object cannot retrace or recompile."""
+    fn = jax.jit(jax.vmap(prog.chunk), donate_argnums=0)
+    t0 = time.perf_counter()
+    compiled = fn.lower(state, seeds).compile()
+    return compiled, time.perf_counter() - t0
+
+
+def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, plots: bool,
+          wall_offset: float = 0.0) -> dict:
+    cfg = prog.cfg
+    compiled, compile_s = compile_chunk(prog, state, seeds)
+    seeds_np = np.asarray(seeds)
+    rows = _read_rows(out_dir / "metrics.csv")
+    steps_at_start = int(np.sum(jax.device_get(state.env_steps + state.alice_env_steps)))
+    t_start = time.perf_counter()
+    steps_run = 0
+    bar = _Progress(progress, total=cfg.train.episodes, done=start_chunk * cfg.train.eval_every,
+                    label=cfg.name)
+    last_eval = None
+    ckpt_every = cfg.train.checkpoint_every
+    for c in range(start_chunk, prog.num_chunks):
+        state, out = compiled(state, seeds)
+        out = jax.device_get(out)
+        wall = wall_offset + time.perf_counter() - t_start
+        new_rows = chunk_rows(out, seeds_np, wall)
+        rows += new_rows
+        _write_rows(out_dir / "metrics.csv", rows)
+        _write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
+        last = c + 1 == prog.num_chunks
+        if last or (ckpt_every and (c + 1) % ckpt_every == 0):
+            checkpoint.save(out_dir, c + 1, state, {"chunk": c + 1, "config": C.to_dict(cfg), "wall_time": wall})
+        # env steps of Bob and Alice, all seeds, since this process started
+        steps_run = int(np.sum(out["env_steps"]) + np.sum(out["alice_env_steps"])) - steps_at_start
+        last_eval = np.asarray(out["eval"]["success"])
+        rate = steps_run / max(time.perf_counter() - t_start, 1e-9)
+        bar.update(cfg.train.eval_every, last_eval, rate)
+    bar.close()
+    run_s = time.perf_counter() - t_start
+    summary = _summary(cfg, out_dir, rows, compile_s, run_s, steps_run)
+    atomic_write_json(out_dir / "summary.json", summary)
+    if plots:
+        summary["plots"] = _plots(out_dir)
+    return summary
+
+
+def chunk_rows(out: dict, seeds: np.ndarray, wall: float) -> list[dict]:
+    """One metrics row per seed from a chunk's outputs (iteration metrics averaged over the chunk)."""
+    it, ev = out["iter"], out["eval"]
+    rows = []
+    for i, seed in enumerate(seeds):
+        def mean(name, i=i):
+            if name not in it:
+                return math.nan
+            v = np.asarray(it[name][i], np.float64)
+            v = v[np.isfinite(v)]
+            return float(v.mean()) if v.size else math.nan
+
+        rows.append({
+            "seed": int(seed), "episode": int(out["episodes"][i]), "env_steps": int(out["env_steps"][i]),
+            "alice_env_steps": int(out["alice_env_steps"][i]), "wall_time": round(wall, 3),
+            "eval_success": float(ev["success"][i]), "train_success": mean("train_success"),
+            "alice_ep_len": mean("alice_ep_len"), "bob_ep_len": mean("bob_ep_len"),
+            "alice_window": mean("alice_window"), "eval_return": math.nan,
+            "td3_critic_loss": mean("td3_critic_loss"), "td3_actor_loss": mean("td3_actor_loss"),
+            "td3_q": mean("td3_q"), "ppo_loss": mean("ppo_loss"), "ppo_entropy": mean("ppo_entropy"),
+            "eval_time_to_goal": float(ev["time_to_goal"][i]), "eval_final_distance": float(ev["final_distance"][i]),
+            "alice_reward": mean("alice_reward"), "td3_updates": mean("td3_updates"),
+            "ppo_value_loss": mean("ppo_value_loss"),
+        })
+    return rows
+
+
+def _write_rows(path: Path, rows: list[dict]) -> None:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=METRIC_COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: r.get(k, math.nan) for k in METRIC_COLUMNS})
+    atomic_write_text(path, buf.getvalue())
+
+
+def _read_rows(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    text = read_text(path, "metrics")
+    out = []
+    for r in csv.DictReader(io.StringIO(text)):
+        out.append({k: (int(v) if k in ("seed", "episode", "env_steps", "alice_env_steps") else float(v))
+                    for k, v in r.items()})
+    return out
+
+
+def _write_curriculum(out_dir: Path, out: dict, episodes_per_chunk: int) -> None:
+    it = out["iter"]
+    ep_end = int(out["episodes"][0])
+    first = ep_end - episodes_per_chunk
+    goal = np.asarray(it["goal"])  # [S, I, B, gd]
+    S = goal.shape[0]
+    atomic_save_npz(
+        out_dir / "curriculum" / f"goals_{first:09d}.npz",
+        episode=np.arange(first, ep_end, dtype=np.int64),
+        goal=goal.reshape(S, -1, goal.shape[-1]).astype(np.float32),
+        success=np.asarray(it["success"]).reshape(S, -1),
+        from_alice=np.asarray(it["from_alice"]).reshape(S, -1),
+    )
+
+
+def _truncate_outputs(run_dir: Path, episodes_done: int) -> None:
+    rows = [r for r in _read_rows(run_dir / "metrics.csv") if r["episode"] <= episodes_done]
+    _write_rows(run_dir / "metrics.csv", rows)
+    for f in (run_dir / "curriculum").glob("goals_*.npz"):
+        if int(f.stem.split("_")[1]) >= episodes_done:
+            f.unlink()
+
+
+def _summary(cfg, out_dir, rows, compile_s, run_s, env_steps_run) -> dict:
+    last_ep = max((r["episode"] for r in rows), default=0)
+    final = [r["eval_success"] for r in rows if r["episode"] == last_ep]
+    return {
+        "name": cfg.name, "run_dir": str(out_dir), "seeds": cfg.train.seeds, "episodes": last_ep,
+        "env_steps": int(np.mean([r["env_steps"] for r in rows if r["episode"] == last_ep])) if final else 0,
+        "final_eval_success_mean": float(np.mean(final)) if final else math.nan,
+        "final_eval_success_std": float(np.std(final)) if final else math.nan,
+        "compile_seconds": round(compile_s, 2), "run_seconds": round(run_s, 2),
+        "env_steps_per_second": round(env_steps_run / max(run_s, 1e-9), 1),
+    }
+
+
+def _plots(out_dir: Path) -> list[str]:
+    try:
+        from asp_jax import plots
+    except ImportError:
+        return []
+    return [str(p) for p in plots.plot_runs([out_dir], out_dir / "plots")]
+
+
+def print_summary(summary: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=f"asp-jax: {summary.get('name', '')}", show_header=False)
+    for k, v in summary.items():
+        if k == "plots":
+            continue
+        t.add_row(k, f"{v:.3f}" if isinstance(v, float) else str(v))
+    console = Console()
+    console.print(t)
+    for p in summary.get("plots", []):
+        console.print(f"plot: {p}")
+
+
+class _Progress:
+    """A rich progress bar (episodes per seed), or one log line per chunk when not interactive."""
+
+    def __init__(self, enabled: bool, total: int, done: int, label: str):
+        self.enabled, self.total, self.done = enabled, total, done
+        self.bar = None
+        if enabled:
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self.bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                                TextColumn("episodes  {task.fields[rate]}  eval {task.fields[ev]}"),
+                                TimeRemainingColumn())
+            self.bar.start()
+            self.task = self.bar.add_task(label, total=total, completed=done, rate="compiling", ev="-")
+
+    def update(self, n: int, eval_success: np.ndarray, rate: float) -> None:
+        self.done += n
+        ev = f"{np.mean(eval_success):.2f}±{np.std(eval_success):.2f}"
+        if self.bar is not None:
+            self.bar.update(self.task, advance=n, rate=f"{rate:,.0f} env steps/s", ev=ev)
+        else:
+            print(json.dumps({"episode": self.done, "env_steps_per_s": round(rate, 1), "eval_success": ev}))
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()

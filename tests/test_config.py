@@ -1,0 +1,86 @@
+"""Config loading and validation: bad input exits with one clear line, no traceback."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from asp_jax import config as C
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def write(tmp_path, text, name="exp.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def test_defaults_and_name(tmp_path):
+    cfg = C.load(write(tmp_path, "train: {episodes: 200}\n"))
+    assert cfg.train.episodes == 200 and cfg.name == "exp"
+    assert cfg.ppo.lr == 1e-3 and cfg.td3.actor_lr == 1e-4  # Table 6.1
+
+
+def test_roundtrip_dump_load(tmp_path):
+    cfg = C.load(write(tmp_path, "env: {name: pointmass, dim: 1}\ncurriculum: {name: asp}\n"))
+    again = C.load(write(tmp_path, C.dump(cfg), "again.yaml"))
+    assert again == cfg
+
+
+def test_overrides(tmp_path):
+    p = write(tmp_path, "td3: {actor_lr: 0.001}\n")
+    cfg = C.load(p, ["td3.actor_lr=3e-4", "curriculum.name=her", "td3.buffer_size=1e5"])
+    assert cfg.td3.actor_lr == 3e-4 and cfg.curriculum.name == "her" and cfg.td3.buffer_size == 100000
+    assert cfg.replace(**{"train.seeds": 3}).train.seeds == 3
+
+
+@pytest.mark.parametrize(
+    "text, overrides, expect",
+    [
+        ("td3: {actor_lr: -0.1}\n", [], r"td3\.actor_lr = -0\.1: must be > 0"),
+        ("td3: {batch_size: 0}\n", [], r"td3\.batch_size = 0: must be >= 1"),
+        ("td3: {batch_size: 12.5}\n", [], r"td3\.batch_size = 12\.5: expected an integer"),
+        ("td3: {lr: 0.1}\n", [], r"unknown field 'td3\.lr'"),
+        ("bogus: 1\n", [], r"unknown field 'bogus'"),
+        ("env: {name: cartpole}\n", [], r"env\.name = 'cartpole': must be one of"),
+        ("curriculum: {name: magic}\n", [], r"curriculum\.name = 'magic': must be one of"),
+        ("ppo: {gamma: 1.5}\n", [], r"ppo\.gamma = 1\.5: must be >= 0\.0 and <= 1\.0"),
+        ("ppo: {lr: fast}\n", [], r"ppo\.lr = 'fast': expected a number"),
+        ("", ["td3.gamma"], r"expected KEY=VALUE"),
+        ("", ["train.num_envs=7"], r"train\.eval_every = 100: must be a multiple of train\.num_envs"),
+        ("env: {name: pendulum}\n", [], r"pendulum is not goal-conditioned"),
+        ("td3: [1, 2]\n", [], r"td3 must be a mapping"),
+    ],
+)
+def test_validation_errors(tmp_path, text, overrides, expect):
+    p = write(tmp_path, text)
+    with pytest.raises(C.ConfigError, match=expect) as err:
+        C.load(p, overrides)
+    msg = str(err.value)
+    assert "\n" not in msg and str(p) in msg or overrides
+
+
+def test_unreadable_and_invalid_yaml(tmp_path):
+    with pytest.raises(C.ConfigError, match="cannot read config file"):
+        C.load(tmp_path / "missing.yaml")
+    with pytest.raises(C.ConfigError, match=r"not valid YAML \(line 2"):
+        C.load(write(tmp_path, "a: 1\n b: [\n"))
+
+
+def test_every_shipped_config_is_valid():
+    files = sorted((REPO / "configs").glob("*.yaml"))
+    assert files, "configs/ has no experiments"
+    for f in files:
+        C.load(f)
+
+
+def test_cli_bad_config_exits_with_one_line(tmp_path):
+    p = write(tmp_path, "td3: {actor_lr: -1}\n")
+    r = subprocess.run(
+        [sys.executable, "-m", "asp_jax.cli", "config", str(p)], capture_output=True, text=True, timeout=120
+    )
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "td3.actor_lr = -1.0: must be > 0" in lines[0] and "Traceback" not in r.stderr

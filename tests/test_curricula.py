@@ -1,0 +1,132 @@
+"""Curriculum pieces against hand computations: Alice's rewards (§6.3), dynamic windowing (eq. 6.2),
+STOP (eq. 6.5), Alice's episode, behavioural cloning relabelling, HER relabelling."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from asp_jax import envs, replay
+from asp_jax.curricula import asp, her
+from asp_jax.program import bob_example
+
+
+def test_alice_rewards_by_hand():
+    t_a = jnp.array([10, 30, 0])
+    t_b = jnp.array([25, 20, 100])
+    succ = jnp.array([True, True, False])
+    np.testing.assert_allclose(asp.alice_reward("time", t_a, t_b, succ), [0.15, -0.10, 1.0], atol=1e-6)
+    np.testing.assert_allclose(asp.alice_reward("time_bounded", t_a, t_b, succ), [0.15, 0.0, 1.0], atol=1e-6)
+    np.testing.assert_allclose(asp.alice_reward("sparse", t_a, t_b, succ), [0.0, 0.0, 1.0])
+    with pytest.raises(ValueError):
+        asp.alice_reward("dense", t_a, t_b, succ)
+
+
+def test_dynamic_window_by_hand():
+    w = jnp.array([1, 1, 5, 100])
+    s = jnp.array([False, True, False, True])
+    np.testing.assert_array_equal(asp.update_window(w, s, 100), [1, 2, 4, 100])
+
+
+def test_stop_signal():
+    a = jnp.array([[0.1, 0.1], [0.5, 0.0], [0.3, 0.3]])
+    # norms / dim: 0.0707, 0.25, 0.212
+    np.testing.assert_array_equal(asp.is_stop(a, 0.2), [True, False, False])
+
+
+def test_last_step_rewards():
+    mask = jnp.array([[1, 1, 1, 0], [0, 0, 0, 0], [1, 0, 0, 0]], bool)
+    r, term = asp.last_step_rewards(mask, jnp.array([0.5, 2.0, -1.0]))
+    np.testing.assert_allclose(r, [[0, 0, 0.5, 0], [0, 0, 0, 0], [-1.0, 0, 0, 0]])
+    np.testing.assert_array_equal(term, [[0, 0, 1, 0], [0, 0, 0, 0], [1, 0, 0, 0]])
+
+
+def test_alice_episode_stop_and_window():
+    env = envs.make("pointmass", dim=1)
+    s0 = env.reset(jax.random.PRNGKey(0), goal=jnp.zeros(1))
+    # Actions by step: move +1 (0.05) twice, then a small action = STOP (|a|/1 < 0.2).
+    seq = jnp.array([[1.0], [1.0], [0.1], [1.0], [1.0]])
+
+    def act(obs_in, key):
+        # the step index is recovered from the position: x = 0.05 * moves so far
+        t = jnp.round(obs_in[0] / 0.05).astype(jnp.int32)
+        return seq[jnp.minimum(t, 4)], jnp.zeros(()), jnp.zeros(())
+
+    traj, t_a, g = asp.alice_episode(env, act, s0, 5, jnp.int32(5), True, 0.2, jax.random.PRNGKey(1))
+    assert int(t_a) == 2
+    np.testing.assert_allclose(g, [0.1], atol=1e-6)
+    np.testing.assert_array_equal(traj.mask, [1, 1, 1, 0, 0])  # STOP is a decision...
+    np.testing.assert_array_equal(traj.moved, [1, 1, 0, 0, 0])  # ...that is not executed
+    np.testing.assert_allclose(traj.obs[1], [0.05, 0.0])  # s || s0
+
+    # The window limits her to one decision; without STOP she moves until the window ends.
+    traj, t_a, g = asp.alice_episode(env, act, s0, 5, jnp.int32(1), True, 0.2, jax.random.PRNGKey(1))
+    assert int(t_a) == 1 and np.asarray(traj.mask).sum() == 1
+    traj, t_a, g = asp.alice_episode(env, act, s0, 5, jnp.int32(4), False, 0.2, jax.random.PRNGKey(1))
+    assert int(t_a) == 4  # the small action is a move of 0.005 when STOP is off (twice: x stays < 0.125)
+    np.testing.assert_allclose(g, [0.05 + 0.05 + 0.005 + 0.005], atol=1e-6)
+
+
+def test_bc_relabel_stops_at_first_success():
+    env = envs.make("pointmass", dim=1)
+    T = 6
+    pos = jnp.array([0.0, 0.05, 0.10, 0.15, 0.20, 0.20, 0.20])  # 4 moves, then still
+    moved = jnp.array([1, 1, 1, 1, 0, 0], bool)
+    traj = asp.AliceTrajectory(
+        obs=jnp.zeros((T, 2)), action=jnp.ones((T, 1)), log_prob=jnp.zeros(T), value=jnp.zeros(T),
+        mask=moved, moved=moved, env_obs=pos[:-1, None], env_action=jnp.ones((T, 1)),
+        env_next_obs=pos[1:, None], achieved_next=pos[1:, None],
+    )
+    goal = jnp.array([0.16])  # first within 0.05 after the 3rd move (0.15); the 4th (0.20) too
+    bc = asp.relabel_for_bc(env, traj, goal)
+    np.testing.assert_array_equal(bc["mask"], [1, 1, 1, 0, 0, 0])
+    np.testing.assert_array_equal(bc["reward"][:3], [0, 0, 1])
+    np.testing.assert_array_equal(bc["terminal"][:3], [0, 0, 1])
+    np.testing.assert_array_equal(bc["ep_len"], 3)
+    np.testing.assert_allclose(bc["goal"], 0.16)
+    np.testing.assert_allclose(bc["next_obs"][:3, 0], [0.05, 0.10, 0.15])
+
+
+def _filled_buffer(env, episodes):
+    """A buffer holding the given episodes (lists of achieved goals) the way the trainer stores them."""
+    ex = bob_example(env)
+    buf = replay.init(64, ex, check=False)
+    T = max(len(e) for e in episodes)
+    rows = {k: jnp.zeros((len(episodes), T) + v.shape, v.dtype) for k, v in ex.items()}
+    mask = np.zeros((len(episodes), T), bool)
+    ach = np.zeros((len(episodes), T, env.goal_dim), np.float32)
+    for i, e in enumerate(episodes):
+        mask[i, : len(e)] = True
+        ach[i, : len(e), 0] = e
+    rows["achieved_next"] = jnp.asarray(ach)
+    rows["goal"] = jnp.full((len(episodes), T, env.goal_dim), 9.0)  # never reached
+    rows["ep_t"] = jnp.broadcast_to(jnp.arange(T, dtype=jnp.int32), (len(episodes), T))
+    rows["ep_len"] = jnp.asarray(mask.sum(1, keepdims=True).repeat(T, 1), jnp.int32)
+    return replay.add_trajectories(buf, rows, jnp.asarray(mask))
+
+
+@pytest.mark.parametrize("strategy", ["future", "final", "episode"])
+def test_her_relabel_rewards_equal_compute_reward(strategy):
+    env = envs.make("pointmass", dim=1)
+    episodes = [[0.1, 0.2, 0.3, 0.4], [1.0, 1.1], [-0.5, -0.6, -0.7]]
+    buf = _filled_buffer(env, episodes)
+    batch = jax.jit(lambda k: her.sample(env, buf, k, 512, 4, strategy))(jax.random.PRNGKey(0))
+    np.testing.assert_array_equal(batch["reward"], env.compute_reward(batch["achieved_next"], batch["goal"]))
+    np.testing.assert_array_equal(batch["terminal"], env.is_success(batch["achieved_next"], batch["goal"]))
+    frac = float(jnp.mean(batch["relabelled"]))
+    assert 0.7 < frac < 0.9  # k / (k + 1) = 0.8
+    # relabelled goals come from the same episode, and from the future for 'future' / 'final'
+    ach = np.asarray(batch["achieved_next"][:, 0])
+    g = np.asarray(batch["goal"][:, 0])
+    rel = np.asarray(batch["relabelled"])
+    for a, goal in zip(ach[rel], g[rel]):
+        ep = next(e for e in episodes if np.isclose(e, a).any())
+        assert np.isclose(ep, goal).any()
+        t_a, t_g = int(np.argmin(np.abs(np.array(ep) - a))), int(np.argmin(np.abs(np.array(ep) - goal)))
+        if strategy == "future":
+            assert t_g >= t_a
+        if strategy == "final":
+            assert t_g == len(ep) - 1
+    # unrelabelled samples keep the unreachable goal and reward 0
+    np.testing.assert_allclose(g[~rel], 9.0)
+    assert float(np.asarray(batch["reward"])[~rel].max()) == 0.0

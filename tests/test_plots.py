@@ -1,0 +1,153 @@
+"""Figures from run directories in the trainer's layout (tests/_rundir.py writes synthetic ones)."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from asp_jax import plots
+from tests._rundir import write_run_dir
+
+C0, C1 = (31, 119, 180), (255, 127, 14)  # matplotlib's first two cycle colours: runs 1 and 2
+
+
+def _rgb(path) -> np.ndarray:
+    return np.asarray(Image.open(path).convert("RGB")).astype(int)
+
+
+def _pixels(path, rgb, tol=40) -> int:
+    return int((np.abs(_rgb(path) - np.array(rgb)).max(axis=-1) < tol).sum())
+
+
+def _green_red(path) -> tuple[int, int]:
+    """Pixels of clearly green and clearly red hue (the curriculum's points are drawn half transparent)."""
+    r, g, b = np.moveaxis(_rgb(path), -1, 0)
+    return int(((g - r > 40) & (g - b > 30)).sum()), int(((r - g > 60) & (r - b > 60)).sum())
+
+
+def _check_png(path) -> None:
+    with Image.open(path) as img:
+        img.verify()
+    img = np.asarray(Image.open(path).convert("RGB"))
+    assert img.shape[0] > 300 and img.shape[1] > 400, path
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > 20, f"{path} looks blank"
+    assert (img < 100).all(axis=-1).mean() > 0.002, f"{path} has almost no dark (text/axes) pixels"
+
+
+def test_compare_two_runs_writes_readable_figures(tmp_path):
+    a = write_run_dir(tmp_path / "a", name="asp_dw", env="ur3e", curriculum="asp", seeds=3, episodes=2000)
+    b = write_run_dir(tmp_path / "b", name="her", env="ur3e", curriculum="her", seeds=2, episodes=2000,
+                      skill=1.5, rng=1)
+    out = plots.plot_runs([a, b], tmp_path / "fig")
+    names = sorted(p.name for p in out)
+    assert names == sorted(["eval_success_vs_episodes.png", "eval_success_vs_env_steps.png",
+                            "train_success.png", "alice_episode_length.png", "curriculum_asp_dw.png"])
+    for p in out:
+        assert p.parent == tmp_path / "fig"
+        _check_png(p)
+    for name in ("eval_success_vs_episodes.png", "eval_success_vs_env_steps.png", "train_success.png"):
+        assert _pixels(tmp_path / "fig" / name, C0) > 500, f"{name}: first run not drawn"
+        assert _pixels(tmp_path / "fig" / name, C1) > 500, f"{name}: second run not drawn"
+    # Alice's episode length: only the ASP run (colour of run 1), HER has no Alice
+    assert _pixels(tmp_path / "fig" / "alice_episode_length.png", C0) > 500
+    assert _pixels(tmp_path / "fig" / "alice_episode_length.png", C1) < 50
+    cur = tmp_path / "fig" / "curriculum_asp_dw.png"
+    green, red = _green_red(cur)
+    assert green > 2000 and red > 300, (green, red)
+
+
+@pytest.mark.parametrize("dim", [1, 2])
+def test_pointmass_curriculum(tmp_path, dim):
+    run = write_run_dir(tmp_path / "pm", name="pm", env="pointmass", dim=dim, curriculum="asp", seeds=1,
+                        episodes=400 if dim == 1 else 2000, eval_every=20, chunk_episodes=100)
+    out = {p.name: p for p in plots.plot_runs([run], tmp_path / "fig")}
+    cur = out["curriculum_pm.png"]
+    _check_png(cur)
+    green, red = _green_red(cur)
+    assert green > 1000 and red > 20, (green, red)
+
+
+def test_curriculum_uses_only_alice_goals_and_caps_frames(tmp_path):
+    run = write_run_dir(tmp_path / "r", env="pointmass", dim=2, curriculum="asp", seeds=2, episodes=1000,
+                        eval_every=100, chunk_episodes=300)
+    cur = plots.load_curriculum(run)
+    assert cur["goal"].shape == (2, 1000, 2) and (np.diff(cur["episode"]) == 1).all()
+    fig = plots.curriculum_figure(plots.load_run(run), tmp_path / "c.png", frame_episodes=100, max_frames=3)
+    _check_png(fig)
+    rnd = write_run_dir(tmp_path / "rnd", env="pointmass", dim=2, curriculum="random", seeds=1, episodes=200)
+    assert plots.curriculum_figure(plots.load_run(rnd), tmp_path / "none.png") is None
+    assert not (tmp_path / "none.png").exists()
+
+
+def test_one_row_one_seed_nan_columns_no_curriculum(tmp_path):
+    run = write_run_dir(tmp_path / "tiny", name="tiny", curriculum="random", seeds=1, episodes=100,
+                        eval_every=100, write_curriculum=False)
+    out = plots.plot_runs([run], tmp_path / "fig")
+    assert {p.name for p in out} == {"eval_success_vs_episodes.png", "eval_success_vs_env_steps.png",
+                                     "train_success.png"}
+    for p in out:
+        _check_png(p)
+    assert _pixels(tmp_path / "fig" / "eval_success_vs_episodes.png", C0) > 30  # the single point
+    (row,) = plots.summary_table([run])
+    assert row["seeds"] == 1 and row["eval_success_std"] == 0.0 and math.isnan(row["eval_return_mean"])
+
+
+def test_single_task_run_plots_return(tmp_path):
+    run = write_run_dir(tmp_path / "pend", name="pend", env="pendulum", curriculum="none", seeds=2,
+                        episodes=200, eval_every=20)
+    out = plots.plot_runs([run], tmp_path / "fig")
+    assert [p.name for p in out] == ["eval_return.png"]
+    _check_png(out[0])
+    (row,) = plots.summary_table([run])
+    assert row["eval_return_mean"] > -1500 and math.isnan(row["eval_success_mean"]) and row["episode"] == 200
+
+
+def test_summary_table_matches_last_evaluation(tmp_path):
+    run = write_run_dir(tmp_path / "r", seeds=3, episodes=500, write_curriculum=False)
+    with (run / "metrics.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    last = [float(r["eval_success"]) for r in rows if r["episode"] == "500"]
+    (row,) = plots.summary_table([run])
+    assert row["eval_success_mean"] == pytest.approx(np.mean(last))
+    assert row["eval_success_std"] == pytest.approx(np.std(last))
+    assert row["seeds"] == 3 and row["episode"] == 500 and row["label"] == "exp"
+
+
+def test_duplicate_names_get_distinct_labels(tmp_path):
+    a = write_run_dir(tmp_path / "x" / "run", name="same", seeds=1, episodes=200, write_curriculum=False)
+    b = write_run_dir(tmp_path / "y" / "run", name="same", seeds=1, episodes=200, write_curriculum=False)
+    c = write_run_dir(tmp_path / "other", name="same", seeds=1, episodes=200, write_curriculum=False)
+    labels = [r.label for r in plots.load_runs([a, b, c])]
+    assert len(set(labels)) == 3 and all(lbl.startswith("same") for lbl in labels)
+    assert "n=1 seed)" in plots.load_run(a).legend()
+
+
+def test_missing_metrics_names_the_file(tmp_path):
+    (tmp_path / "empty_run").mkdir()
+    with pytest.raises(FileNotFoundError, match=r"empty_run/metrics\.csv"):
+        plots.plot_runs([tmp_path / "empty_run"], tmp_path / "fig")
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        plots.summary_table([tmp_path / "nope"])
+
+
+def test_bad_metrics_are_clear_errors(tmp_path):
+    run = write_run_dir(tmp_path / "r", seeds=1, episodes=200, write_curriculum=False)
+    (run / "metrics.csv").write_text("seed,episode\n0,100\n")
+    with pytest.raises(ValueError, match="missing column.*env_steps"):
+        plots.load_run(run)
+    (run / "metrics.csv").write_text(",".join(plots.COLUMNS) + "\n")
+    with pytest.raises(ValueError, match="no evaluation rows"):
+        plots.load_run(run)
+
+
+def test_moving_average_centred_nan_aware():
+    y = np.array([0.0, 0.0, 0.0, 0.0, 10.0])
+    np.testing.assert_allclose(plots.moving_average(y), [0, 0, 2, 2.5, 10 / 3])
+    np.testing.assert_allclose(plots.moving_average(np.array([4.0])), [4.0])
+    out = plots.moving_average(np.array([[1.0, np.nan, 3.0], [np.nan, np.nan, np.nan]]), window=3)
+    np.testing.assert_allclose(out[0], [1.0, 2.0, 3.0])
+    assert np.isnan(out[1]).all()

@@ -1,0 +1,152 @@
+"""The compiled trainer: every curriculum variant runs, seeds vmapped = single runs, no recompiles,
+resume continues exactly, mismatched checkpoints are refused."""
+
+import csv
+
+import jax
+import numpy as np
+import pytest
+
+from asp_jax import config as C
+from asp_jax import train
+from asp_jax.program import Program
+
+TINY = {
+    "env": {"name": "pointmass", "dim": 1},
+    "ppo": {"hidden": 16, "max_steps": 8, "epochs": 2},
+    "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
+            "train_freq_unit": "episode", "expl_noise": 0.2},
+    "train": {"episodes": 16, "num_envs": 4, "eval_every": 8, "eval_goals": 5, "seeds": 2},
+}
+
+
+def tiny(**overrides) -> C.Config:
+    return C.from_dict(C.apply_overrides(TINY, overrides), source="<tiny>")
+
+
+def read_metrics(run_dir):
+    with open(run_dir / "metrics.csv") as f:
+        return list(csv.DictReader(f))
+
+
+VARIANTS = {
+    "random": {"curriculum.name": "random"},
+    "her": {"curriculum.name": "her", "curriculum.her_k": 4},
+    "asp_time_bc_randinit_randgoal_2alices": {
+        "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.behaviour_cloning": True,
+        "curriculum.random_init": True, "curriculum.random_goal_every": 2, "curriculum.num_alices": 2,
+    },
+    "asp_sparse_window": {"curriculum.name": "asp", "curriculum.alice_reward": "sparse",
+                          "curriculum.dynamic_window": True, "ppo.num_minibatches": 2},
+    "asp_time_bounded_steps": {"curriculum.name": "asp", "curriculum.alice_reward": "time_bounded",
+                               "td3.train_freq": 1, "td3.train_freq_unit": "step", "env.dim": 2},
+}
+
+
+@pytest.mark.parametrize("name", list(VARIANTS))
+def test_every_curriculum_variant_runs(tmp_path, name):
+    cfg = tiny(**VARIANTS[name])
+    summary = train.run(cfg, tmp_path / name, progress=False, plots=False)
+    rows = read_metrics(tmp_path / name)
+    assert [(r["seed"], r["episode"]) for r in rows] == [("0", "8"), ("1", "8"), ("0", "16"), ("1", "16")]
+    for r in rows:
+        assert 0.0 <= float(r["eval_success"]) <= 1.0
+        assert 0.0 <= float(r["train_success"]) <= 1.0
+        assert int(r["env_steps"]) > 0
+    assert summary["episodes"] == 16 and summary["seeds"] == 2
+    cur = np.load(tmp_path / name / "curriculum" / "goals_000000008.npz")
+    assert cur["goal"].shape == (2, 8, cfg.env.dim) and cur["success"].shape == (2, 8)
+    assert list(cur["episode"]) == list(range(8, 16))
+    if cfg.curriculum.name == "asp":
+        assert all(float(r["alice_ep_len"]) >= 0 for r in rows)
+        if cfg.curriculum.random_goal_every == 2:
+            # episodes 9..16 (1-based): the even ones get random goals
+            np.testing.assert_array_equal(cur["from_alice"][0], [True, False] * 4)
+        else:
+            assert cur["from_alice"].all()
+        if cfg.curriculum.dynamic_window:
+            w = float(rows[-1]["alice_window"])
+            assert 1.0 <= w <= cfg.ppo.max_steps
+    else:
+        assert not cur["from_alice"].any()
+
+
+def _chunk_once(cfg, seeds):
+    prog = Program.build(cfg)
+    seeds = np.asarray(seeds, np.int32)
+    state = jax.jit(jax.vmap(prog.init))(seeds)
+    compiled, _ = train.compile_chunk(prog, state, seeds)
+    return compiled(state, seeds)
+
+
+def test_vmapped_seed_equals_single_run():
+    cfg = tiny(**VARIANTS["asp_time_bc_randinit_randgoal_2alices"])
+    both, out_both = _chunk_once(cfg, [3, 4])
+    one, out_one = _chunk_once(cfg, [4])
+    pick = lambda tree, i: jax.tree.map(lambda x: np.asarray(x[i]), tree)
+    np.testing.assert_array_equal(pick(out_both["iter"]["goal"], 1), pick(out_one["iter"]["goal"], 0))
+    for a, b in zip(jax.tree.leaves(pick(both.bob, 1)), jax.tree.leaves(pick(one.bob, 0))):
+        np.testing.assert_allclose(a, b, rtol=2e-4, atol=2e-5)
+    for a, b in zip(jax.tree.leaves(pick(both.alice, 1)), jax.tree.leaves(pick(one.alice, 0))):
+        np.testing.assert_allclose(a, b, rtol=2e-4, atol=2e-5)
+    # and the seeds differ from each other
+    assert not np.allclose(pick(out_both["iter"]["goal"], 0), pick(out_both["iter"]["goal"], 1))
+
+
+def test_no_recompile_between_chunks(tmp_path, monkeypatch):
+    traces = {"n": 0}
+    original = Program.chunk
+
+    def counting(self, st, seed):
+        traces["n"] += 1
+        return original(self, st, seed)
+
+    monkeypatch.setattr(Program, "chunk", counting)
+    cfg = tiny(**{"curriculum.name": "random", "train.episodes": 32})
+    train.run(cfg, tmp_path / "r", progress=False, plots=False)
+    assert len(read_metrics(tmp_path / "r")) == 8  # 4 chunks x 2 seeds
+    assert traces["n"] == 1
+
+
+def _strip_wall(rows):
+    return [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]
+
+
+def test_resume_continues_exactly_and_refuses_changed_config(tmp_path, monkeypatch):
+    cfg = tiny(**VARIANTS["asp_sparse_window"], **{"train.episodes": 24})
+    train.run(cfg, tmp_path / "full", progress=False, plots=False)
+
+    # Interrupt after the first chunk (as a killed process would), then resume.
+    real_loop = train._loop
+
+    def stop_after_one(prog, state, seeds, out_dir, start_chunk, **kw):
+        num = type(prog).num_chunks
+        monkeypatch.setattr(type(prog), "num_chunks", property(lambda self: start_chunk + 1))
+        try:
+            return real_loop(prog, state, seeds, out_dir, start_chunk, **kw)
+        finally:
+            monkeypatch.setattr(type(prog), "num_chunks", num)
+
+    monkeypatch.setattr(train, "_loop", stop_after_one)
+    train.run(cfg, tmp_path / "cut", progress=False, plots=False)
+    monkeypatch.setattr(train, "_loop", real_loop)
+    assert len(read_metrics(tmp_path / "cut")) == 2
+    train.resume(tmp_path / "cut", progress=False, plots=False)
+    assert _strip_wall(read_metrics(tmp_path / "cut")) == _strip_wall(read_metrics(tmp_path / "full"))
+    for f in sorted((tmp_path / "full" / "curriculum").glob("*.npz")):
+        a, b = np.load(f), np.load(tmp_path / "cut" / "curriculum" / f.name)
+        for k in a.files:
+            np.testing.assert_array_equal(a[k], b[k])
+
+    # A run directory whose config was edited after the checkpoint is refused.
+    cfg_file = tmp_path / "full" / "config.yaml"
+    cfg_file.write_text(cfg_file.read_text().replace("actor_lr: 0.0001", "actor_lr: 0.0002"))
+    with pytest.raises(train.RunError, match="different config .*td3.actor_lr"):
+        train.resume(tmp_path / "full", progress=False, plots=False)
+
+
+def test_existing_run_dir_is_not_overwritten(tmp_path):
+    cfg = tiny(**{"curriculum.name": "random", "train.episodes": 8})
+    train.run(cfg, tmp_path / "r", progress=False, plots=False)
+    with pytest.raises(train.RunError, match="already holds a run"):
+        train.run(cfg, tmp_path / "r", progress=False, plots=False)
