@@ -81,6 +81,26 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_render(args) -> int:
+    from asp_jax import rollout_video
+
+    print(rollout_video.render_run(args.run_dir, args.out, episodes=args.episodes, seed=args.seed))
+    return 0
+
+
+BENCHES = {"env": "bench_env.py", "learners": "validate_learners.py", "sb3": "bench_gym_vs_sb3.py"}
+
+
+def cmd_bench(args) -> int:
+    import subprocess
+
+    bench_dir = Path(__file__).resolve().parent.parent / "bench"
+    script = bench_dir / BENCHES[args.name]
+    if not script.is_file():
+        raise UserError(f"{script}: benchmark script not found (benchmarks run from a source checkout)")
+    return subprocess.call([sys.executable, str(script), *args.bench_args])
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="asp-jax",
@@ -118,6 +138,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("run_dirs", type=Path, nargs="+")
     p.add_argument("--out", type=Path, help="folder for the PNGs (default FIRST_RUN/plots)")
     p.set_defaults(func=cmd_plot)
+
+    p = sub.add_parser("render", help="video of a trained UR3e run: Bob reaching goals (and Alice proposing them)")
+    p.add_argument("run_dir", type=Path)
+    p.add_argument("--out", type=Path, required=True, help="video file (.mp4, or .gif)")
+    p.add_argument("--episodes", type=int, default=4, help="goals to show (default 4)")
+    p.add_argument("--seed", type=int, help="which seed of the run (default: the first)")
+    p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser(
+        "bench", help="run a benchmark: env (MJX vs MuJoCo C), learners (vs SB3 on Pendulum), sb3 (HER vs SB3)",
+        description="Runs bench/<script>.py; arguments after NAME go to the script (e.g. --quick, --help).",
+    )
+    p.add_argument("name", choices=sorted(BENCHES))
+    p.add_argument("bench_args", nargs=argparse.REMAINDER, help="arguments for the benchmark script")
+    p.set_defaults(func=cmd_bench)
     return parser
 
 

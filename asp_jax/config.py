@@ -76,6 +76,10 @@ class EnvConfig:
         "spherical", doc="ur3e goal sampler (eq. 4.3) or uniform in volume", choices=("spherical", "uniform")
     )
     success_radius: float = _f(0.05, doc="goal reached within this distance", lo=0.0, lo_open=True)
+    physics: str = _f(
+        "mjx", choices=("mjx", "fast"),
+        doc="ur3e: mjx = every physics step by MJX; fast = 9 of 10 substeps by an equivalent chain solver (2-3x faster)",
+    )
 
 
 @dataclass(frozen=True)
@@ -149,6 +153,10 @@ class TrainConfig:
     eval_goals: int = _f(20, lo=1)
     checkpoint_every: int = _f(1, lo=0, doc="evaluations between checkpoints (0 = only at the end)")
     updates_ratio: float = _f(1.0, lo=0.0, doc="scales Bob's updates per iteration (thesis rate x B x ratio)")
+    cpu_fusion_emitters: str = _f(
+        "auto", choices=("auto", "enabled", "disabled"),
+        doc="XLA CPU fusion emitters for the training program; auto = disabled for MJX envs (100x faster), else enabled",
+    )
 
 
 @dataclass(frozen=True)

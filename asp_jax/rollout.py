@@ -51,7 +51,7 @@ def bob_episode(
 ) -> tuple[BobTrajectory, EpisodeResult, Any]:
     """Runs one episode. ``act(obs_goal, key) -> action`` is Bob's (noisy or deterministic) policy;
     ``state0`` was reset with ``goal``. Returns the trajectory, its result and the final env state."""
-    done0 = state0.done  # Alice's goal may already hold at s0 (she stopped at once)
+    done0 = state0.done.astype(bool)  # Alice's goal may already hold at s0 (she stopped at once)
 
     def body(carry, k):
         s, done = carry
@@ -60,7 +60,7 @@ def bob_episode(
         s1 = env.step(s, a)
         live = ~done
         success = s1.info["success"]
-        terminal = s1.done
+        terminal = s1.done.astype(bool)
         step = BobTrajectory(
             obs=obs,
             action=a,

@@ -127,11 +127,26 @@ def _prepare_dir(out_dir: Path, cfg: C.Config) -> None:
     atomic_write_json(out_dir / "versions.json", versions())
 
 
+MJX_ENVS = ("ur3e",)
+
+
+def compiler_options(cfg: C.Config) -> dict:
+    """Per-program XLA options. On CPU, the fusion emitters make MJX ~100x slower (``asp_jax._runtime``
+    turns them off process-wide) but the learners' small matmuls under ``vmap`` ~1.5x faster, so a
+    program without MJX gets them back (measured: bench/README.md)."""
+    if jax.default_backend() != "cpu":
+        return {}
+    mode = cfg.train.cpu_fusion_emitters
+    if mode == "auto":
+        mode = "disabled" if cfg.env.name in MJX_ENVS else "enabled"
+    return {"xla_cpu_use_fusion_emitters": mode == "enabled"}
+
+
 def compile_chunk(prog, state, seeds):
     """AOT-compiles the vmapped chunk once; the compiled object cannot retrace or recompile."""
     fn = jax.jit(jax.vmap(prog.chunk), donate_argnums=0)
     t0 = time.perf_counter()
-    compiled = fn.lower(state, seeds).compile()
+    compiled = fn.lower(state, seeds).compile(compiler_options=compiler_options(prog.cfg))
     return compiled, time.perf_counter() - t0
 
 

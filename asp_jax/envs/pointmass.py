@@ -55,9 +55,13 @@ class PointMass(Env):
         goal = jnp.asarray(goal, jnp.float32).reshape(self.dim)
         return self._state(pos, goal, jnp.bool_(False))
 
+    def scale_action(self, action: jax.Array) -> jax.Array:
+        """Policy units [-1, 1] -> displacement."""
+        return self.max_action * jnp.clip(action, -1.0, 1.0)
+
     def step(self, state: State, action: jax.Array) -> State:
         action, bad = sanitize_action(jnp.asarray(action, jnp.float32), self.action_dim)
-        pos = jnp.clip(state.obs + self.max_action * action, -BOUND, BOUND)
+        pos = jnp.clip(state.obs + self.scale_action(action), -BOUND, BOUND)
         return self._state(pos, state.info["goal"], bad)
 
     def _state(self, pos: jax.Array, goal: jax.Array, bad: jax.Array) -> State:
@@ -66,7 +70,9 @@ class PointMass(Env):
         success = self.is_success(pos, goal) & ~nan
         reward = self.compute_reward(pos, goal)
         info = {"goal": goal, "achieved": pos, "success": success, "nan": nan}
-        return State(pipeline_state=None, obs=pos, reward=reward, done=success | nan, metrics={}, info=info)
+        # float32 done, as Brax's wrappers and trainers need (the bool flags are in info)
+        done = (success | nan).astype(jnp.float32)
+        return State(pipeline_state=None, obs=pos, reward=reward, done=done, metrics={}, info=info)
 
     # -- goal-env protocol ------------------------------------------------------------------------
     def achieved_goal(self, state: State) -> jax.Array:

@@ -1,0 +1,1 @@
+"""Learners: ``ppo`` (Alice), ``td3`` (Bob; also DDPG), and their ``networks``."""

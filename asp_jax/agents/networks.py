@@ -1,0 +1,112 @@
+"""ReLU MLPs for the learners (thesis §5.1-5.2; SB3 defaults where the thesis is silent).
+
+API:
+- ``MLP(hidden, layers, out, scheme="torch", out_gain=1.0)``: ``layers`` ReLU hidden layers of width
+  ``hidden`` and a linear output layer of ``out`` units.
+- ``Actor(hidden, layers, action_dim)``: deterministic TD3/DDPG policy, ``tanh`` output in [-1, 1]
+  (the policy's units). Scaling to the env's units happens in one place: the env's ``step``.
+- ``Critic(hidden, layers, num_critics)``: ``num_critics`` independent Q-networks on ``obs‖action``
+  (twin critics for TD3, one for DDPG); returns ``[num_critics, ...batch]``.
+- ``ActorCritic(hidden, layers, action_dim)``: PPO Gaussian policy. Separate mean and value MLPs
+  (as SB3's ``MlpPolicy``) and a state-independent ``log_std`` vector initialised at 0 (std 1, §5.3.1).
+  Returns ``(mean, log_std, value)``.
+
+Initialisation (``scheme``): ``"torch"`` is PyTorch's ``nn.Linear`` default (weights and biases uniform in
+±1/sqrt(fan_in)), which the thesis uses throughout and SB3 uses for TD3 (our TD3); ``"orthogonal"`` is SB3's
+PPO init (gain sqrt(2) hidden, 0.01 policy head, 1 value head, zero biases; our PPO).
+"""
+
+from __future__ import annotations
+
+import math
+
+import flax.linen as nn
+import jax
+import jax.numpy as jnp
+
+
+def _uniform(bound: float):
+    def init(key, shape, dtype=jnp.float32):
+        return jax.random.uniform(key, shape, dtype, -bound, bound)
+
+    return init
+
+
+class Dense(nn.Module):
+    features: int
+    scheme: str = "torch"
+    gain: float = 1.0
+
+    @nn.compact
+    def __call__(self, x: jax.Array) -> jax.Array:
+        fan_in = x.shape[-1]
+        if self.scheme == "torch":
+            bound = 1.0 / math.sqrt(fan_in)
+            kernel = self.param("kernel", _uniform(bound), (fan_in, self.features))
+            bias = self.param("bias", _uniform(bound), (self.features,))
+        elif self.scheme == "orthogonal":
+            kernel = self.param("kernel", nn.initializers.orthogonal(self.gain), (fan_in, self.features))
+            bias = self.param("bias", nn.initializers.zeros, (self.features,))
+        else:
+            raise ValueError(f"scheme must be 'torch' or 'orthogonal', got {self.scheme!r}")
+        return x @ kernel + bias
+
+
+class MLP(nn.Module):
+    hidden: int
+    layers: int
+    out: int
+    scheme: str = "torch"
+    out_gain: float = 1.0
+
+    @nn.compact
+    def __call__(self, x: jax.Array) -> jax.Array:
+        for _ in range(self.layers):
+            x = nn.relu(Dense(self.hidden, self.scheme, math.sqrt(2.0))(x))
+        return Dense(self.out, self.scheme, self.out_gain)(x)
+
+
+class Actor(nn.Module):
+    hidden: int
+    layers: int
+    action_dim: int
+
+    @nn.compact
+    def __call__(self, obs: jax.Array) -> jax.Array:
+        return jnp.tanh(MLP(self.hidden, self.layers, self.action_dim)(obs))
+
+
+class Critic(nn.Module):
+    hidden: int
+    layers: int
+    num_critics: int = 2
+
+    @nn.compact
+    def __call__(self, obs: jax.Array, action: jax.Array) -> jax.Array:
+        x = jnp.concatenate([obs, action], axis=-1)
+        qs = nn.vmap(
+            MLP,
+            variable_axes={"params": 0},
+            split_rngs={"params": True},
+            in_axes=None,
+            out_axes=0,
+            axis_size=self.num_critics,
+        )(self.hidden, self.layers, 1)(x)
+        return qs[..., 0]  # [num_critics, ...batch]
+
+
+class ActorCritic(nn.Module):
+    hidden: int
+    layers: int
+    action_dim: int
+    scheme: str = "orthogonal"
+
+    @nn.compact
+    def __call__(self, obs: jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
+        mean = MLP(self.hidden, self.layers, self.action_dim, self.scheme, out_gain=0.01, name="pi")(obs)
+        value = MLP(self.hidden, self.layers, 1, self.scheme, out_gain=1.0, name="vf")(obs)[..., 0]
+        log_std = self.param("log_std", nn.initializers.zeros, (self.action_dim,))
+        return mean, log_std, value
+
+
+__all__ = ["Actor", "ActorCritic", "Critic", "Dense", "MLP"]

@@ -1,0 +1,242 @@
+"""PPO (Alice's learner): thesis §5.1, Algorithm 4 (Appendix A), Tables 5.1, 6.1.
+
+API (pure functions; ``spec`` is static, everything in ``PPOState`` is traced):
+- ``spec = from_config(cfg.ppo, obs_dim, action_dim)`` -> ``PPOSpec`` (sizes, epochs, minibatches,
+  ``normalize_advantages``) with the config's traced defaults in ``spec.defaults`` (a ``PPOHyper``).
+- ``state = init(spec, key, hyper=None)``; ``hyper`` (``PPOHyper`` or dict of overrides: lr, clip_eps,
+  max_grad_norm, gamma, gae_lambda, vf_coef, ent_coef) is stored as float32 arrays in ``state.hyper``,
+  so one ``vmap`` covers seeds and hyperparameters.
+- ``act(spec, state, obs, key=None) -> (action, log_prob, value)``: a ~ N(mean(s), exp(log_std)); no
+  key = the deterministic mean. Actions are *not* clipped here (the env clips to [-1, 1]); the
+  log-prob is of the unclipped sample, as SB3.
+- ``gae(rollout, gamma, lam) -> (advantages, returns)``; ``update(spec, state, rollout, key)``.
+
+A ``Rollout`` is N trajectories padded to T steps (leaves ``[N, T, ...]``):
+``obs, action, log_prob, value, reward``; ``mask`` (valid step); ``terminal`` (true end after this
+step: no bootstrap); ``bootstrap_value`` (``[N]`` or ``[N, T]``: V of the state after step t, used where
+the next step is not part of the same episode in this row and the step is not terminal, i.e. on
+truncation and at the row's last valid step); ``done`` (optional ``[N, T]``: an episode ends after
+step t, for rows that hold several episodes; default: only where the row's valid steps end). Masked
+steps get advantage 0 and weight 0 in every loss and in the advantage statistics. An episode whose
+only reward is at its last step (Alice) is the usual case: GAE carries it back through the row.
+
+GAE: delta_t = r_t + gamma (1 - terminal_t) V_next,t - V_t; A_t = delta_t + gamma lam c_t A_{t+1},
+with c_t = 1 iff step t+1 is the same episode. Returns = A + V (Algorithm 4, line 13). Each epoch
+reshuffles the N*T steps into ``num_minibatches`` equal minibatches (N*T must divide); advantages are
+normalised per minibatch over its valid steps (SB3; with one minibatch this is the thesis's
+whole-rollout normalisation). Loss = clipped surrogate + vf_coef * MSE(V, R) - ent_coef * entropy;
+global grad-norm clipping; Adam (eps 1e-5, as SB3). A minibatch with no valid step leaves the
+parameters and optimiser state unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from asp_jax.agents import common
+from asp_jax.agents.networks import ActorCritic
+
+
+@struct.dataclass
+class PPOHyper:
+    lr: Any = 3e-4
+    clip_eps: Any = 0.2
+    max_grad_norm: Any = 0.5
+    gamma: Any = 0.99
+    gae_lambda: Any = 0.95
+    vf_coef: Any = 0.5
+    ent_coef: Any = 0.0
+
+
+@dataclass(frozen=True)
+class PPOSpec:
+    obs_dim: int
+    action_dim: int
+    hidden: int = 64
+    layers: int = 2
+    epochs: int = 10
+    num_minibatches: int = 1
+    normalize_advantages: bool = True
+    defaults: PPOHyper = field(default_factory=PPOHyper)
+
+    @property
+    def net(self) -> ActorCritic:
+        return ActorCritic(self.hidden, self.layers, self.action_dim)
+
+
+@struct.dataclass
+class PPOState:
+    params: Any
+    opt_state: Any
+    hyper: PPOHyper
+    step: jax.Array  # updates (calls of ``update``) done
+
+
+@struct.dataclass
+class Rollout:
+    obs: jax.Array  # [N, T, obs_dim]
+    action: jax.Array  # [N, T, action_dim]
+    log_prob: jax.Array  # [N, T]
+    value: jax.Array  # [N, T]
+    reward: jax.Array  # [N, T]
+    mask: jax.Array  # [N, T] bool
+    terminal: jax.Array  # [N, T] bool
+    bootstrap_value: jax.Array  # [N] or [N, T]
+    done: jax.Array | None = None  # [N, T] bool, optional
+
+
+_ADAM = common.adam(1e-5)
+_LOG_2PI = math.log(2.0 * math.pi)
+
+
+def from_config(cfg, obs_dim: int, action_dim: int) -> PPOSpec:
+    defaults = PPOHyper(
+        lr=cfg.lr, clip_eps=cfg.clip_eps, max_grad_norm=cfg.max_grad_norm, gamma=cfg.gamma,
+        gae_lambda=cfg.gae_lambda, vf_coef=cfg.vf_coef, ent_coef=cfg.ent_coef,
+    )
+    return PPOSpec(
+        obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
+        epochs=cfg.epochs, num_minibatches=cfg.num_minibatches,
+        normalize_advantages=cfg.normalize_advantages, defaults=defaults,
+    )
+
+
+def init(spec: PPOSpec, key: jax.Array, hyper: PPOHyper | dict | None = None) -> PPOState:
+    params = spec.net.init(key, jnp.zeros((1, spec.obs_dim)))
+    return PPOState(
+        params=params, opt_state=_ADAM.init(params), hyper=common.as_hyper(PPOHyper, spec.defaults, hyper),
+        step=jnp.int32(0),
+    )
+
+
+def log_prob(mean: jax.Array, log_std: jax.Array, action: jax.Array) -> jax.Array:
+    z = (action - mean) * jnp.exp(-log_std)
+    return jnp.sum(-0.5 * z**2 - log_std - 0.5 * _LOG_2PI, axis=-1)
+
+
+def entropy(log_std: jax.Array) -> jax.Array:
+    return jnp.sum(log_std + 0.5 * (_LOG_2PI + 1.0))
+
+
+def act(
+    spec: PPOSpec, state: PPOState, obs: jax.Array, key: jax.Array | None = None
+) -> tuple[jax.Array, jax.Array, jax.Array]:
+    mean, log_std, value = spec.net.apply(state.params, obs)
+    if key is None:
+        action = mean
+    else:
+        action = mean + jnp.exp(log_std) * jax.random.normal(key, mean.shape)
+    return action, log_prob(mean, log_std, action), value
+
+
+def value(spec: PPOSpec, state: PPOState, obs: jax.Array) -> jax.Array:
+    return spec.net.apply(state.params, obs)[2]
+
+
+def gae(rollout: Rollout, gamma: jax.Array, lam: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """Masked GAE(lambda). Returns ``(advantages, returns)``, both ``[N, T]``, zero where masked."""
+    mask = rollout.mask.astype(bool)
+    n, t = mask.shape
+    terminal = rollout.terminal.astype(bool)
+    next_mask = jnp.concatenate([mask[:, 1:], jnp.zeros((n, 1), bool)], axis=1)
+    done = ~next_mask if rollout.done is None else rollout.done.astype(bool)
+    cont = next_mask & ~done & ~terminal  # step t+1 continues step t's episode
+    boot = jnp.broadcast_to(
+        rollout.bootstrap_value[:, None] if rollout.bootstrap_value.ndim == 1 else rollout.bootstrap_value,
+        (n, t),
+    )
+    v = rollout.value
+    v_next = jnp.where(cont, jnp.concatenate([v[:, 1:], jnp.zeros((n, 1), v.dtype)], axis=1), boot)
+    delta = rollout.reward + gamma * (1.0 - terminal) * v_next - v
+    delta = jnp.where(mask, delta, 0.0)
+
+    def back(carry, x):  # scans t = T-1 .. 0
+        d, c = x
+        a = d + gamma * lam * c * carry
+        return a, a
+
+    _, adv = jax.lax.scan(back, jnp.zeros((n,), v.dtype), (delta.T, cont.T.astype(v.dtype)), reverse=True)
+    adv = jnp.where(mask, adv.T, 0.0)
+    return adv, jnp.where(mask, adv + v, 0.0)
+
+
+def _masked_mean(x: jax.Array, w: jax.Array, count: jax.Array) -> jax.Array:
+    return jnp.sum(x * w) / count
+
+
+def _loss(spec: PPOSpec, params, hyper: PPOHyper, mb: dict) -> tuple[jax.Array, dict]:
+    w = mb["mask"].astype(jnp.float32)
+    count = jnp.maximum(jnp.sum(w), 1.0)
+    adv = jnp.where(w > 0, mb["adv"], 0.0)
+    if spec.normalize_advantages:
+        mu = _masked_mean(adv, w, count)
+        var = jnp.sum(w * (adv - mu) ** 2) / jnp.maximum(count - 1.0, 1.0)  # unbiased, as torch.std
+        adv = (adv - mu) / (jnp.sqrt(var) + 1e-8)
+    mean, log_std, v = spec.net.apply(params, mb["obs"])
+    logp = log_prob(mean, log_std, mb["action"])
+    log_ratio = logp - mb["log_prob"]
+    ratio = jnp.exp(log_ratio)
+    surr = jnp.minimum(ratio * adv, jnp.clip(ratio, 1.0 - hyper.clip_eps, 1.0 + hyper.clip_eps) * adv)
+    valid = w > 0  # where(), not only weights, so garbage (even NaN) in padded steps cannot leak
+    pg_loss = -_masked_mean(jnp.where(valid, surr, 0.0), w, count)
+    v_loss = _masked_mean(jnp.where(valid, (mb["ret"] - v) ** 2, 0.0), w, count)
+    ent = entropy(log_std)
+    loss = pg_loss + hyper.vf_coef * v_loss - hyper.ent_coef * ent
+    aux = {
+        "pg_loss": pg_loss, "v_loss": v_loss, "entropy": ent,
+        "approx_kl": _masked_mean(jnp.where(valid, (ratio - 1.0) - log_ratio, 0.0), w, count),
+        "clip_frac": _masked_mean(jnp.where(valid, jnp.abs(ratio - 1.0) > hyper.clip_eps, 0.0), w, count),
+    }
+    return loss, aux
+
+
+def update(spec: PPOSpec, state: PPOState, rollout: Rollout, key: jax.Array) -> tuple[PPOState, dict]:
+    h = state.hyper
+    n, t = rollout.mask.shape
+    total = n * t
+    m = spec.num_minibatches
+    if total % m:
+        raise ValueError(f"ppo: {n} x {t} = {total} rollout steps do not split into {m} equal minibatches")
+    adv, ret = gae(rollout, h.gamma, h.gae_lambda)
+    valid = rollout.mask.reshape(total).astype(bool)
+    # Zero the padded steps' inputs: a NaN there would otherwise reach the gradients through where().
+    clean = lambda x: jnp.where(valid.reshape(total, *([1] * (x.ndim - 1))), x, 0.0)
+    flat = {
+        "obs": clean(rollout.obs.reshape(total, -1)), "action": clean(rollout.action.reshape(total, -1)),
+        "log_prob": clean(rollout.log_prob.reshape(total)), "mask": valid,
+        "adv": adv.reshape(total), "ret": ret.reshape(total),
+    }
+
+    def minibatch(carry, mb):
+        params, opt_state = carry
+        (_, aux), grads = jax.value_and_grad(_loss, argnums=1, has_aux=True)(spec, params, h, mb)
+        new_params, new_opt, gnorm = common.apply_adam(_ADAM, params, grads, opt_state, h.lr, h.max_grad_norm)
+        any_valid = jnp.any(mb["mask"])
+        keep = lambda new, old: jax.tree_util.tree_map(lambda a, b: jnp.where(any_valid, a, b), new, old)
+        aux["grad_norm"] = gnorm
+        return (keep(new_params, params), keep(new_opt, opt_state)), aux
+
+    def epoch(carry, k):
+        perm = jax.random.permutation(k, total)
+        mbs = jax.tree_util.tree_map(lambda x: x[perm].reshape(m, total // m, *x.shape[1:]), flat)
+        return jax.lax.scan(minibatch, carry, mbs)
+
+    (params, opt_state), aux = jax.lax.scan(
+        epoch, (state.params, state.opt_state), jax.random.split(key, spec.epochs)
+    )
+    metrics = {k: jnp.mean(v) for k, v in aux.items()}
+    w = rollout.mask.astype(jnp.float32)
+    metrics["value_mean"] = jnp.sum(rollout.value * w) / jnp.maximum(jnp.sum(w), 1.0)
+    return state.replace(params=params, opt_state=opt_state, step=state.step + 1), metrics
+
+
+__all__ = [
+    "PPOHyper", "PPOSpec", "PPOState", "Rollout", "act", "entropy", "from_config", "gae", "init",
+    "log_prob", "update", "value",
+]

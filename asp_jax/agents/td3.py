@@ -1,0 +1,247 @@
+"""TD3 / DDPG (Bob's learner): thesis §5.2, Algorithm 5 (Appendix A), Tables 5.2, 5.3, 6.1.
+
+API (pure functions; ``spec`` is static, everything in ``TD3State`` is traced):
+- ``spec = from_config(cfg.td3, obs_dim, action_dim)`` -> ``TD3Spec`` (frozen, hashable: sizes, delay,
+  which variant) with the config's traced defaults in ``spec.defaults`` (a ``TD3Hyper``).
+- ``state = init(spec, key, hyper=None)``: ``hyper`` is a ``TD3Hyper`` (or a dict of overrides) of
+  learning rates, gamma, tau, noise scales, clip norm; stored as float32 arrays in ``state.hyper`` so
+  ``jax.vmap(init, in_axes=(None, 0, 0))`` builds one learner per seed and per hyperparameter.
+- ``act(spec, state, obs, key=None)``: tanh policy in [-1, 1] (the env scales to its units); with a
+  key, adds N(0, expl_noise) (units of max action) and clips to [-1, 1].
+- ``update(spec, state, batch, key) -> (state, metrics)``: one gradient step on a given ``Transition``
+  batch ``[batch_size, ...]`` (curricula such as HER build their own batches).
+- ``update_many(spec, state, buffer_state, key, num_updates)``: ``lax.scan`` of ``num_updates``
+  updates, each on ``spec.batch_size`` transitions sampled uniformly from a ``replay`` buffer whose
+  rows hold the ``Transition`` fields (a ``Transition`` or a dict with at least those keys).
+
+A ``Transition`` has ``obs, action, reward, next_obs, terminal``; ``terminal`` is a true end (no
+bootstrap). Time-limit truncation is *not* terminal: store ``terminal=False`` and the target bootstraps
+through ``next_obs``. Target: y = r + gamma (1 - terminal) min_i Q_targ_i(s', a'), with
+a' = clip(mu_targ(s') + clip(eps, -c, c), -1, 1), eps ~ N(0, target_noise) (``uniform_target_noise``:
+eps ~ U[0, target_noise], the thesis's bug, §5.3.3). The critic loss is the sum of the critics' MSEs;
+every ``policy_delay``-th critic update (counted from 1, as SB3) also updates the actor on
+-Q_1(s, mu(s)) and Polyak-averages all targets with ``tau``. ``algo: ddpg``: one critic, no target
+smoothing, delay 1 (Table 5.2). Adam (PyTorch defaults, eps 1e-8); optional global grad-norm clipping
+(``max_grad_norm``, 0 = off; Table 5.2's DDPG uses 1.0).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from asp_jax import replay
+from asp_jax.agents import common
+from asp_jax.agents.networks import Actor, Critic
+
+
+@struct.dataclass
+class Transition:
+    obs: jax.Array  # [..., obs_dim]
+    action: jax.Array  # [..., action_dim], policy units [-1, 1]
+    reward: jax.Array  # [...]
+    next_obs: jax.Array  # [..., obs_dim]
+    terminal: jax.Array  # [...] bool/float: true end, no bootstrap
+
+
+TRANSITION_FIELDS = ("obs", "action", "reward", "next_obs", "terminal")
+
+
+@struct.dataclass
+class TD3Hyper:
+    actor_lr: Any = 1e-4
+    critic_lr: Any = 1e-3
+    gamma: Any = 0.99
+    tau: Any = 0.005
+    expl_noise: Any = 0.1
+    target_noise: Any = 0.2
+    target_noise_clip: Any = 0.5
+    max_grad_norm: Any = 0.0
+
+
+@dataclass(frozen=True)
+class TD3Spec:
+    obs_dim: int
+    action_dim: int
+    hidden: int = 128
+    layers: int = 2
+    batch_size: int = 128
+    policy_delay: int = 2
+    num_critics: int = 2
+    target_smoothing: bool = True
+    uniform_target_noise: bool = False
+    defaults: TD3Hyper = field(default_factory=TD3Hyper)
+
+    @property
+    def actor(self) -> Actor:
+        return Actor(self.hidden, self.layers, self.action_dim)
+
+    @property
+    def critic(self) -> Critic:
+        return Critic(self.hidden, self.layers, self.num_critics)
+
+
+@struct.dataclass
+class TD3State:
+    actor_params: Any
+    critic_params: Any
+    target_actor_params: Any
+    target_critic_params: Any
+    actor_opt: Any
+    critic_opt: Any
+    hyper: TD3Hyper
+    step: jax.Array  # critic updates done
+
+
+_ADAM = common.adam(1e-8)
+
+
+def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
+    """``cfg`` is a ``TD3Config``; DDPG fixes one critic, no smoothing and delay 1."""
+    ddpg = cfg.algo == "ddpg"
+    defaults = TD3Hyper(
+        actor_lr=cfg.actor_lr, critic_lr=cfg.critic_lr, gamma=cfg.gamma, tau=cfg.tau,
+        expl_noise=cfg.expl_noise, target_noise=cfg.target_noise, target_noise_clip=cfg.target_noise_clip,
+        max_grad_norm=getattr(cfg, "max_grad_norm", 0.0),
+    )
+    return TD3Spec(
+        obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
+        batch_size=cfg.batch_size, policy_delay=1 if ddpg else cfg.policy_delay,
+        num_critics=1 if ddpg else 2, target_smoothing=not ddpg,
+        uniform_target_noise=cfg.uniform_target_noise, defaults=defaults,
+    )
+
+
+def init(spec: TD3Spec, key: jax.Array, hyper: TD3Hyper | dict | None = None) -> TD3State:
+    k_actor, k_critic = jax.random.split(key)
+    obs = jnp.zeros((1, spec.obs_dim))
+    act = jnp.zeros((1, spec.action_dim))
+    actor_params = spec.actor.init(k_actor, obs)
+    critic_params = spec.critic.init(k_critic, obs, act)
+    return TD3State(
+        actor_params=actor_params, critic_params=critic_params,
+        target_actor_params=actor_params, target_critic_params=critic_params,
+        actor_opt=_ADAM.init(actor_params), critic_opt=_ADAM.init(critic_params),
+        hyper=common.as_hyper(TD3Hyper, spec.defaults, hyper), step=jnp.int32(0),
+    )
+
+
+def act(spec: TD3Spec, state: TD3State, obs: jax.Array, key: jax.Array | None = None) -> jax.Array:
+    a = spec.actor.apply(state.actor_params, obs)
+    if key is not None:
+        a = a + state.hyper.expl_noise * jax.random.normal(key, a.shape)
+    return jnp.clip(a, -1.0, 1.0)
+
+
+def as_transition(data: Any) -> Transition:
+    if isinstance(data, Transition):
+        return data
+    if isinstance(data, Mapping):
+        return Transition(**{k: data[k] for k in TRANSITION_FIELDS})
+    return Transition(**{k: getattr(data, k) for k in TRANSITION_FIELDS})
+
+
+def target_action(spec: TD3Spec, state: TD3State, next_obs: jax.Array, key: jax.Array) -> jax.Array:
+    """a'(s') of Algorithm 5 line 13: the target policy, smoothed by clipped noise for TD3."""
+    h = state.hyper
+    next_a = spec.actor.apply(state.target_actor_params, next_obs)
+    if not spec.target_smoothing:
+        return next_a
+    if spec.uniform_target_noise:  # the thesis's bug: U[0, sigma] instead of N(0, sigma)
+        eps = jax.random.uniform(key, next_a.shape) * h.target_noise
+    else:
+        eps = jax.random.normal(key, next_a.shape) * h.target_noise
+    eps = jnp.clip(eps, -h.target_noise_clip, h.target_noise_clip)
+    return jnp.clip(next_a + eps, -1.0, 1.0)
+
+
+def update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
+    b = as_transition(batch)
+    h = state.hyper
+    reward = b.reward.astype(jnp.float32)
+    not_terminal = 1.0 - b.terminal.astype(jnp.float32)
+
+    # CRITIC: y = r + gamma (1 - d) min_i Q_targ_i(s', a')
+    next_a = target_action(spec, state, b.next_obs, key)
+    q_next = jnp.min(spec.critic.apply(state.target_critic_params, b.next_obs, next_a), axis=0)
+    y = jax.lax.stop_gradient(reward + h.gamma * not_terminal * q_next)
+
+    def critic_loss(cp):
+        q = spec.critic.apply(cp, b.obs, b.action)  # [num_critics, batch]
+        return jnp.sum(jnp.mean((q - y[None]) ** 2, axis=-1)), q
+
+    (c_loss, q), c_grads = jax.value_and_grad(critic_loss, has_aux=True)(state.critic_params)
+    critic_params, critic_opt, _ = common.apply_adam(
+        _ADAM, state.critic_params, c_grads, state.critic_opt, h.critic_lr, h.max_grad_norm
+    )
+    step = state.step + 1
+
+    # ACTOR (delayed) + Polyak targets
+    def actor_loss(ap):
+        a = spec.actor.apply(ap, b.obs)
+        return -jnp.mean(spec.critic.apply(critic_params, b.obs, a)[0])
+
+    def do_actor(_):
+        a_loss, a_grads = jax.value_and_grad(actor_loss)(state.actor_params)
+        actor_params, actor_opt, _ = common.apply_adam(
+            _ADAM, state.actor_params, a_grads, state.actor_opt, h.actor_lr, h.max_grad_norm
+        )
+        return (
+            actor_params, actor_opt, common.polyak(state.target_actor_params, actor_params, h.tau),
+            common.polyak(state.target_critic_params, critic_params, h.tau), a_loss,
+        )
+
+    def skip_actor(_):
+        return (
+            state.actor_params, state.actor_opt, state.target_actor_params, state.target_critic_params,
+            jnp.float32(0.0),
+        )
+
+    updated = step % spec.policy_delay == 0
+    if spec.policy_delay == 1:
+        out = do_actor(None)
+    else:
+        out = jax.lax.cond(updated, do_actor, skip_actor, None)
+    actor_params, actor_opt, target_actor, target_critic, a_loss = out
+    new = state.replace(
+        actor_params=actor_params, critic_params=critic_params, target_actor_params=target_actor,
+        target_critic_params=target_critic, actor_opt=actor_opt, critic_opt=critic_opt, step=step,
+    )
+    metrics = {
+        "critic_loss": c_loss, "actor_loss": a_loss, "actor_updated": updated.astype(jnp.float32),
+        "q_mean": jnp.mean(q[0]),
+    }
+    return new, metrics
+
+
+def update_many(
+    spec: TD3Spec, state: TD3State, buffer_state: replay.ReplayState, key: jax.Array, num_updates: int
+) -> tuple[TD3State, dict]:
+    """``num_updates`` (static) updates on uniform minibatches; metrics are means over the updates
+    (``actor_loss`` over the updates that trained the actor)."""
+    if num_updates < 1:
+        raise ValueError(f"num_updates must be >= 1, got {num_updates}")
+
+    def body(s, k):
+        k_idx, k_up = jax.random.split(k)
+        batch = replay.gather(buffer_state, replay.sample_indices(buffer_state, k_idx, spec.batch_size))
+        return update(spec, s, as_transition(batch), k_up)
+
+    state, m = jax.lax.scan(body, state, jax.random.split(key, num_updates))
+    n_actor = jnp.maximum(jnp.sum(m["actor_updated"]), 1.0)
+    metrics = {
+        "critic_loss": jnp.mean(m["critic_loss"]), "q_mean": jnp.mean(m["q_mean"]),
+        "actor_loss": jnp.sum(m["actor_loss"]) / n_actor,
+    }
+    return state, metrics
+
+
+__all__ = [
+    "TD3Hyper", "TD3Spec", "TD3State", "Transition", "act", "as_transition", "from_config", "init",
+    "target_action", "update", "update_many",
+]

@@ -1,0 +1,203 @@
+"""The UR3e motion-planning task, independent of the simulator (thesis §4.1.3, SPEC §1a).
+
+One definition shared by the MJX env (``asp_jax.envs.ur3e``) and a MuJoCo-C/Gymnasium env, so the two
+cannot drift apart: joint ranges (Table 4.1), action scaling (eq. 4.2, ±3° per decision), the 16-D
+observation layout (eq. 4.1), the goal samplers (eq. 4.3 and uniform-in-volume) and the rewards (eq. 4.5,
+with its sign fixed). Every function works on numpy arrays and on jax arrays (also under ``jit``/
+``vmap``): it picks ``numpy`` or ``jax.numpy`` from its inputs. Samplers take uniform variates
+``u in [0, 1)^k`` rather than a key or a generator, so each simulator draws them its own way.
+
+Frames (see ``models/ur3e.xml``): z up, the table is z = 0 through the base, the front of the robot is
+the +y half-space. Home (all joints 0) is the arm pointing straight up.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+JOINT_NAMES = ("base_joint", "shoulder_joint", "elbow_joint", "wrist1_joint", "wrist2_joint", "wrist3_joint")
+FINGER_JOINTS = ("left_finger_joint", "right_finger_joint")
+EE_SITE = "ee"
+
+# Table 4.1: degrees from home for the 5 controlled joints (wrist3 and the gripper are held).
+JOINT_RANGES_DEG = np.array([[-90.0, 90.0], [0.0, 90.0], [0.0, 150.0], [-180.0, 180.0], [-180.0, 0.0]])
+JOINT_LOW = np.deg2rad(JOINT_RANGES_DEG[:, 0]).astype(np.float32)
+JOINT_HIGH = np.deg2rad(JOINT_RANGES_DEG[:, 1]).astype(np.float32)
+HOME = np.zeros(5, np.float32)
+
+ACTION_DIM = 5
+INIT_DIM = 5  # an initial state is the 5 controlled joint angles (wrist3, gripper at home; zero velocity)
+OBS_DIM = 16
+GOAL_DIM = 3
+MAX_DELTA = float(np.deg2rad(3.0))  # eq. 4.2: |delta| <= 3 deg = 0.0524 rad per decision (30 deg/s at 10 Hz)
+
+TIMESTEP = 0.01  # 100 Hz physics (model option; checked by the tests)
+N_FRAMES = 10  # physics steps per decision: 10 Hz control
+
+# Observation layout, eq. 4.1: [theta (6), theta_dot (6), x_gripper, x_ee (3)].
+OBS_QPOS = slice(0, 6)
+OBS_QVEL = slice(6, 12)
+OBS_GRIPPER = 12
+OBS_EE = slice(13, 16)
+
+# Gripper: two fingers of FINGER_STROKE each; x_gripper = closure in [0, 1] (0 open, 1 closed, thesis §3.2).
+FINGER_STROKE = 0.025
+
+# Goal space: quarter sphere of radius R_MIN..R_MAX around the base, y >= 0 (front), z >= 0 (above table).
+R_MIN, R_MAX = 0.1, 0.7
+SUCCESS_RADIUS = 0.05
+
+GOAL_SAMPLERS = ("spherical", "uniform")
+REWARDS = ("dense", "sparse")
+INITS = ("home", "random")
+
+
+def _xp(*arrays):
+    """``jax.numpy`` if any input is a jax array (tracers included), else ``numpy``."""
+    return jnp if any(isinstance(a, jax.Array) for a in arrays) else np
+
+
+# -- actions --------------------------------------------------------------------------------------
+def scale_action(action):
+    """Policy units [-1, 1]^5 -> target deltas in radians: the one place the action is scaled.
+
+    Non-finite entries become 0 (NaN) or the nearest bound (±inf); out-of-range values are clipped."""
+    xp = _xp(action)
+    action = xp.clip(xp.nan_to_num(action, nan=0.0, posinf=1.0, neginf=-1.0), -1.0, 1.0)
+    return MAX_DELTA * action
+
+
+def next_target(q, action):
+    """PD targets for the 5 controlled joints: current angle + scaled delta, clipped to Table 4.1."""
+    xp = _xp(q, action)
+    return xp.clip(q + scale_action(action), JOINT_LOW, JOINT_HIGH)
+
+
+def clip_init(q):
+    xp = _xp(q)
+    return xp.clip(q, JOINT_LOW, JOINT_HIGH)
+
+
+def init_from_unit(u):
+    """``random`` init: uniform in the joint ranges, from ``u`` uniform in [0, 1)^5."""
+    return JOINT_LOW + u * (JOINT_HIGH - JOINT_LOW)
+
+
+# -- observation ----------------------------------------------------------------------------------
+def gripper_closure(finger_q):
+    """Relative gripper position from the two finger slides: 0 open, 1 closed."""
+    xp = _xp(finger_q)
+    return xp.sum(finger_q, axis=-1) / (2 * FINGER_STROKE)
+
+
+def make_obs(qpos6, qvel6, gripper, ee):
+    """eq. 4.1: [6 joint angles, 6 joint velocities, gripper, ee xyz] -> 16-D."""
+    xp = _xp(qpos6, qvel6, gripper, ee)
+    return xp.concatenate([qpos6, qvel6, xp.asarray(gripper, dtype=qpos6.dtype)[..., None], ee], axis=-1)
+
+
+def achieved_from_obs(obs):
+    return obs[..., OBS_EE]
+
+
+# -- goals ----------------------------------------------------------------------------------------
+def _to_cartesian(r, phi, theta, xp):
+    """phi: azimuth from the front axis +y (towards +x); theta: polar angle from +z."""
+    s = xp.sin(theta)
+    return xp.stack([r * s * xp.sin(phi), r * s * xp.cos(phi), r * xp.cos(theta)], axis=-1)
+
+
+def spherical_goal(u):
+    """eq. 4.3 (the thesis's sampler): r ~ U(0.1, 0.7), phi ~ U(-pi/2, pi/2), theta ~ U(0, pi/2).
+
+    Not uniform in volume (eq. 4.4): goals crowd near the base and the vertical axis."""
+    xp = _xp(u)
+    r = R_MIN + u[..., 0] * (R_MAX - R_MIN)
+    phi = (u[..., 1] - 0.5) * np.pi
+    theta = u[..., 2] * (np.pi / 2)
+    return _to_cartesian(r, phi, theta, xp)
+
+
+def uniform_goal(u):
+    """Uniform in the volume of the quarter sphere shell: r^3 ~ U, cos(theta) ~ U, phi ~ U."""
+    xp = _xp(u)
+    r = (R_MIN**3 + u[..., 0] * (R_MAX**3 - R_MIN**3)) ** (1.0 / 3.0)
+    phi = (u[..., 1] - 0.5) * np.pi
+    theta = xp.arccos(1.0 - u[..., 2])  # cos(theta) uniform in (0, 1]
+    return _to_cartesian(r, phi, theta, xp)
+
+
+def sample_goal_from_unit(u, sampler: str):
+    if sampler == "spherical":
+        return spherical_goal(u)
+    if sampler == "uniform":
+        return uniform_goal(u)
+    raise ValueError(f"ur3e goal_sampler must be one of {GOAL_SAMPLERS}, got {sampler!r}")
+
+
+def in_goal_space(g, tol: float = 1e-6):
+    """True where ``g`` lies in the quarter sphere shell (y >= 0, z >= 0, R_MIN <= |g| <= R_MAX)."""
+    xp = _xp(g)
+    r = xp.linalg.norm(g, axis=-1)
+    return (r >= R_MIN - tol) & (r <= R_MAX + tol) & (g[..., 1] >= -tol) & (g[..., 2] >= -tol)
+
+
+# -- rewards --------------------------------------------------------------------------------------
+def distance(achieved, desired):
+    xp = _xp(achieved, desired)
+    return xp.linalg.norm(achieved - desired, axis=-1)
+
+
+def is_success(achieved, desired, radius: float = SUCCESS_RADIUS):
+    return distance(achieved, desired) < radius
+
+
+def compute_reward(achieved, desired, reward: str, radius: float = SUCCESS_RADIUS):
+    """``dense``: -||x_ee - g|| (eq. 4.5 with the sign a reward needs); ``sparse``: 1 if reached else 0.
+
+    Broadcasts over leading axes (HER relabelling)."""
+    xp = _xp(achieved, desired)
+    if reward == "dense":
+        return -distance(achieved, desired)
+    if reward == "sparse":
+        return is_success(achieved, desired, radius).astype(xp.float32)
+    raise ValueError(f"ur3e reward must be one of {REWARDS}, got {reward!r}")
+
+
+def validate_options(reward: str, init: str, goal_sampler: str, success_radius: float) -> None:
+    if reward not in REWARDS:
+        raise ValueError(f"ur3e reward must be one of {REWARDS}, got {reward!r}")
+    if init not in INITS:
+        raise ValueError(f"ur3e init must be one of {INITS}, got {init!r}")
+    if goal_sampler not in GOAL_SAMPLERS:
+        raise ValueError(f"ur3e goal_sampler must be one of {GOAL_SAMPLERS}, got {goal_sampler!r}")
+    if not success_radius > 0:
+        raise ValueError(f"ur3e success_radius must be > 0, got {success_radius!r}")
+
+
+# -- model file -----------------------------------------------------------------------------------
+def model_path() -> Path:
+    """``models/ur3e.xml``: ``$ASP_JAX_UR3E_XML``, else package data (``asp_jax/models/``, for an
+    installed wheel), else the repository's top-level ``models/`` next to the package."""
+    here = Path(__file__).resolve()
+    candidates = []
+    if os.environ.get("ASP_JAX_UR3E_XML"):
+        candidates.append(Path(os.environ["ASP_JAX_UR3E_XML"]))
+    candidates += [here.parents[1] / "models" / "ur3e.xml", here.parents[2] / "models" / "ur3e.xml"]
+    for c in candidates:
+        if c.is_file():
+            return c
+    tried = ", ".join(str(c) for c in candidates)
+    raise FileNotFoundError(f"UR3e model not found; tried {tried}. Set ASP_JAX_UR3E_XML to models/ur3e.xml.")
+
+
+__all__ = [
+    "ACTION_DIM", "GOAL_DIM", "INIT_DIM", "OBS_DIM", "MAX_DELTA", "JOINT_LOW", "JOINT_HIGH", "JOINT_NAMES",
+    "N_FRAMES", "TIMESTEP", "compute_reward", "is_success", "make_obs", "model_path", "next_target",
+    "scale_action", "spherical_goal", "uniform_goal", "sample_goal_from_unit", "in_goal_space",
+]

@@ -1,0 +1,77 @@
+"""``asp-jax render RUN_DIR --out video.mp4``: episodes of a trained UR3e run as a video.
+
+Bob (deterministic) reaches goals sampled from the target goal space from the home pose; for ASP runs
+each of Bob's episodes is preceded by Alice (stochastic, as in training) proposing the goal from the same
+initial state. Joint angles come from the observations (one frame per 0.1 s decision, so ``fps=10`` is
+real time) and are drawn by :func:`asp_jax.render.render_trajectories`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from asp_jax.errors import UserError
+
+
+def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, key: int = 0) -> tuple[list, object]:
+    from asp_jax.agents import ppo, td3
+    from asp_jax.curricula import asp
+    from asp_jax.policy import restore_program_state
+    from asp_jax.rollout import bob_episode
+
+    prog, state, _ = restore_program_state(run_dir)
+    cfg, env = prog.cfg, prog.env
+    if cfg.env.name != "ur3e":
+        raise UserError(f"{run_dir}: render draws the UR3e arm; this run trained {cfg.env.name!r}")
+    i = 0 if seed is None else seed - cfg.train.seed
+    if not 0 <= i < cfg.train.seeds:
+        raise UserError(f"{run_dir}: no seed {seed} in this run")
+    bob = jax.tree.map(lambda x: x[i], state.bob)
+    alice = None if state.alice is None else jax.tree.map(lambda x: x[i, 0], state.alice)
+    home = env.home_init()
+
+    def one(k):
+        k_goal, k_alice, k_bob = jax.random.split(k, 3)
+        goal = env.sample_goal(k_goal)
+        alice_obs = jnp.zeros((cfg.ppo.max_steps, env.obs_dim))
+        alice_mask = jnp.zeros((cfg.ppo.max_steps,), bool)
+        if alice is not None:
+            s0 = env.reset(k_alice, init=home, goal=jnp.zeros(env.goal_dim))
+            act_a = lambda o, kk: ppo.act(prog.alice_spec, alice, o, kk)
+            use_stop = cfg.curriculum.alice_reward in ("time", "time_bounded")
+            traj_a, _, goal = asp.alice_episode(env, act_a, s0, cfg.ppo.max_steps, jnp.int32(cfg.ppo.max_steps),
+                                                use_stop, cfg.curriculum.stop_threshold, k_alice)
+            alice_obs, alice_mask = traj_a.env_next_obs, traj_a.moved
+        s = env.reset(k_bob, init=home, goal=goal)
+        traj_b, res, _ = bob_episode(env, lambda o, _k: td3.act(prog.bob_spec, bob, o), s, goal, cfg.td3.max_steps,
+                                     k_bob)
+        return s.obs, traj_b.next_obs, traj_b.mask, alice_obs, alice_mask, goal, res.success
+
+    outs = jax.device_get(jax.jit(jax.vmap(one))(jax.random.split(jax.random.PRNGKey(key), episodes)))
+    obs0, obs_b, mask_b, obs_a, mask_a, goals, success = (np.asarray(x) for x in outs)
+    eps = []
+    for e in range(episodes):
+        start = obs0[e][None, :6]
+        if alice is not None:
+            qa = np.concatenate([start, obs_a[e][mask_a[e], :6]])
+            eps.append({"qpos": qa, "goal": goals[e], "label": f"alice: proposing goal {e + 1}",
+                        "success": bool(success[e]), "role": "alice"})
+        qb = np.concatenate([start, obs_b[e][mask_b[e], :6]])
+        eps.append({"qpos": qb, "goal": goals[e], "label": f"bob: goal {e + 1}", "success": bool(success[e]),
+                    "role": "bob"})
+    return eps, env
+
+
+def render_run(run_dir: Path, out: Path, episodes: int = 4, seed: int | None = None, fps: int = 10) -> Path:
+    from asp_jax import render
+    from asp_jax.envs import ur3e_task
+
+    eps, _ = collect_episodes(Path(run_dir), episodes, seed)
+    try:
+        return render.render_trajectories(ur3e_task.model_path(), eps, out, fps=fps)
+    except render.GLBackendError as e:
+        raise UserError(f"cannot render: {e}") from None

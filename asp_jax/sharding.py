@@ -1,0 +1,99 @@
+"""Spread a batched program over several XLA host (CPU) devices.
+
+XLA's CPU backend runs one program per device; by default a process has one CPU device, and small
+elementwise loops (MJX, the UR3e env) mostly run on one core. Exposing N host devices and sharding the
+batch axis over them runs N copies of the per-device program in parallel, one per device thread.
+
+The device count must be fixed before jax initialises its CPU backend, i.e. before the first
+``import jax`` that creates a backend (``asp_jax._runtime`` sets its flags at ``import asp_jax``)::
+
+    import os
+    from asp_jax.sharding import host_device_flags
+    os.environ["XLA_FLAGS"] = host_device_flags(2, os.environ.get("XLA_FLAGS", ""))
+    import asp_jax, jax                     # jax.devices() -> 2 CPU devices
+
+Then, for a function whose inputs and outputs all carry the batch on a known axis::
+
+    fn, args = shard_batch(fn, batch_mesh(), args, in_axes=0, out_axes=0)
+    out = fn(*args)
+
+This module imports no jax at module level, so ``host_device_flags`` can be used before jax starts.
+"""
+
+from __future__ import annotations
+
+import re
+
+DEVICE_FLAG = "--xla_force_host_platform_device_count"
+
+
+def host_device_flags(n: int, flags: str = "") -> str:
+    """``flags`` (an ``XLA_FLAGS`` value) with the host device count set to ``n`` (replacing any)."""
+    if n < 1:
+        raise ValueError(f"host device count must be >= 1, got {n}")
+    flags = re.sub(rf"{DEVICE_FLAG}=\S*", "", flags).strip()
+    return f"{flags} {DEVICE_FLAG}={n}".strip()
+
+
+def batch_mesh(n: int | None = None, axis: str = "batch"):
+    """A 1-D mesh over the first ``n`` CPU devices (all if None)."""
+    import jax
+    import numpy as np
+    from jax.sharding import Mesh
+
+    devices = jax.devices("cpu")
+    n = len(devices) if n is None else n
+    if n > len(devices):
+        raise ValueError(f"{n} devices asked for, jax has {len(devices)}; set XLA_FLAGS with "
+                         f"host_device_flags({n}) before jax starts")
+    return Mesh(np.array(devices[:n]), (axis,))
+
+
+def _spec(ndim: int, axis: int, name: str):
+    from jax.sharding import PartitionSpec as P
+
+    axis = axis % ndim
+    return P(*([None] * axis + [name]))
+
+
+def _shardings(mesh, tree, axes):
+    """NamedSharding per leaf: ``axes`` is one int for every leaf or a tuple, one int per top-level entry.
+    Leaves of rank 0 or whose batch axis is absent are replicated."""
+    import jax
+    from jax.sharding import NamedSharding
+    from jax.sharding import PartitionSpec as P
+
+    name = mesh.axis_names[0]
+
+    def one(x, axis):
+        ndim = getattr(x, "ndim", 0)
+        if ndim == 0 or axis is None or not -ndim <= axis < ndim or x.shape[axis] == 0:
+            return NamedSharding(mesh, P())
+        if x.shape[axis] % mesh.size:
+            raise ValueError(f"batch axis {axis} of shape {x.shape} is not a multiple of {mesh.size} devices")
+        return NamedSharding(mesh, _spec(ndim, axis, name))
+
+    if isinstance(axes, int) or axes is None:
+        return jax.tree.map(lambda x: one(x, axes), tree)
+    if len(axes) != len(tree):
+        raise ValueError(f"{len(axes)} axes for {len(tree)} entries")
+    return type(tree)(jax.tree.map(lambda x, a=a: one(x, a), t) for t, a in zip(tree, axes))
+
+
+def shard_batch(fn, mesh, args: tuple, in_axes=0, out_axes=0, **jit_kwargs):
+    """``jax.jit(fn)`` with the batch axis of every input and output split over ``mesh`` (data parallel:
+    XLA partitions the program; batched envs need no communication), and ``args`` placed accordingly.
+
+    ``in_axes``/``out_axes``: the batch axis, one int for all leaves or a tuple with one int per positional
+    argument / output entry. Returns ``(jitted_fn, placed_args)``. A leaf with no batch axis (rank 0,
+    or size 0 such as MJX's empty constraint arrays) is replicated."""
+    import jax
+
+    in_sh = _shardings(mesh, tuple(args), in_axes)
+    placed = tuple(jax.device_put(a, s) for a, s in zip(args, in_sh))
+    out_shape = jax.eval_shape(fn, *args)
+    out_sh = _shardings(mesh, out_shape, out_axes)
+    return jax.jit(fn, in_shardings=in_sh, out_shardings=out_sh, **jit_kwargs), placed
+
+
+__all__ = ["DEVICE_FLAG", "batch_mesh", "host_device_flags", "shard_batch"]

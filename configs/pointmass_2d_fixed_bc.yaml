@@ -1,0 +1,9 @@
+# Thesis §6.5.3 (Fig. 6.9): ASP + behavioural cloning from the origin, updated Bob.
+name: pointmass_2d_fixed_bc
+env: {name: pointmass, dim: 2, init: home}
+ppo: {lr: 0.001, clip_eps: 0.2, max_grad_norm: 0.5, epochs: 10, gamma: 0.99, gae_lambda: 0.95,
+      vf_coef: 0.5, ent_coef: 0.0, hidden: 128, max_steps: 100}
+td3: {actor_lr: 0.0001, critic_lr: 0.001, buffer_size: 1000000, gamma: 0.99, policy_delay: 2,
+      target_noise: 0.2, target_noise_clip: 0.5, hidden: 128, max_steps: 100, expl_noise: 0.2, batch_size: 64, train_freq: 10, train_freq_unit: episode}
+curriculum: {name: asp, alice_reward: time, behaviour_cloning: true}
+train: {episodes: 4000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}

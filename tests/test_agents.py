@@ -1,0 +1,352 @@
+"""TD3/DDPG and PPO: probe environments, GAE by hand, masking, determinism, vmap over seeds and lrs."""
+
+from functools import partial
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from asp_jax import replay
+from asp_jax.agents import ppo, td3
+from asp_jax.config import PPOConfig, TD3Config
+
+# ---------------------------------------------------------------------------------------------------
+# TD3 / DDPG
+
+TD3_SPEC = td3.TD3Spec(obs_dim=2, action_dim=1, hidden=32, layers=2, batch_size=32, policy_delay=2)
+DDPG_SPEC = td3.from_config(TD3Config(algo="ddpg", hidden=32, batch_size=32), obs_dim=2, action_dim=1)
+PROBE_HYPER = {"actor_lr": 1e-3, "critic_lr": 3e-3, "tau": 0.05, "expl_noise": 0.1}
+
+
+@partial(jax.jit, static_argnums=(0, 4))
+def td3_train_fixed(spec, state, batch, key, n):
+    """``n`` TD3 updates, each on ``batch`` with fresh uniform actions (so Q is learnt for all a)."""
+
+    def body(s, k):
+        k_a, k_u = jax.random.split(k)
+        b = batch.replace(action=jax.random.uniform(k_a, batch.action.shape, minval=-1, maxval=1))
+        return td3.update(spec, s, b, k_u)
+
+    return jax.lax.scan(body, state, jax.random.split(key, n))
+
+
+def _batch(obs, reward, next_obs, terminal, n=32):
+    """``n`` transitions repeating the given ones (actions are resampled in training)."""
+    obs, next_obs = jnp.asarray(obs, jnp.float32), jnp.asarray(next_obs, jnp.float32)
+    k = n // obs.shape[0]
+    return td3.Transition(
+        obs=jnp.repeat(obs, k, 0), action=jnp.zeros((n, 1)),
+        reward=jnp.repeat(jnp.asarray(reward, jnp.float32), k),
+        next_obs=jnp.repeat(next_obs, k, 0), terminal=jnp.repeat(jnp.asarray(terminal), k),
+    )
+
+
+def _q(spec, state, obs):
+    obs = jnp.asarray(obs, jnp.float32)
+    a = jnp.linspace(-1, 1, 5)[:, None]
+    return spec.critic.apply(state.critic_params, jnp.repeat(obs[None], 5, 0), a)  # [critics, 5]
+
+
+@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC], ids=["td3", "ddpg"])
+def test_td3_probe_one_step_reward_one(spec):
+    batch = _batch([[1.0, 0.0]], [1.0], [[0.0, 0.0]], [True])
+    state = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER)
+    state, _ = td3_train_fixed(spec, state, batch, jax.random.PRNGKey(1), 400)
+    q = _q(spec, state, [1.0, 0.0])
+    assert q.shape[0] == spec.num_critics
+    np.testing.assert_allclose(q, 1.0, atol=0.05)
+
+
+@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC], ids=["td3", "ddpg"])
+def test_td3_probe_two_step_discount_and_truncation_bootstraps(spec):
+    # s0 -> s1 with reward 0 and *not* terminal (bootstrapped, like a time-limit truncation), then
+    # s1 -> end with reward 1 (terminal). Q(s1) -> 1, Q(s0) -> gamma.
+    gamma = 0.8
+    batch = _batch([[1.0, 0.0], [0.0, 1.0]], [0.0, 1.0], [[0.0, 1.0], [0.0, 0.0]], [False, True])
+    state = td3.init(spec, jax.random.PRNGKey(0), {**PROBE_HYPER, "gamma": gamma})
+    state, _ = td3_train_fixed(spec, state, batch, jax.random.PRNGKey(1), 1500)
+    np.testing.assert_allclose(_q(spec, state, [0.0, 1.0]), 1.0, atol=0.05)
+    np.testing.assert_allclose(_q(spec, state, [1.0, 0.0]), gamma, atol=0.05)
+
+
+def test_td3_actor_follows_critic():
+    # One step, reward = action: the deterministic policy must go to the top of the range.
+    spec = TD3_SPEC
+    base = _batch([[1.0, 0.0]], [0.0], [[0.0, 0.0]], [True])
+
+    @jax.jit
+    def run(state, key):
+        def body(s, k):
+            k_a, k_u = jax.random.split(k)
+            a = jax.random.uniform(k_a, base.action.shape, minval=-1, maxval=1)
+            return td3.update(spec, s, base.replace(action=a, reward=a[:, 0]), k_u)
+
+        return jax.lax.scan(body, state, jax.random.split(key, 600))
+
+    state, _ = run(td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER), jax.random.PRNGKey(1))
+    mu = td3.act(spec, state, jnp.array([[1.0, 0.0]]))
+    assert float(mu[0, 0]) > 0.9
+
+
+def test_target_noise_gaussian_vs_uniform_bug():
+    obs = jnp.zeros((4000, 2))
+    key = jax.random.PRNGKey(3)
+    state = td3.init(TD3_SPEC, key, {"target_noise": 0.2, "target_noise_clip": 0.5})
+    mu = TD3_SPEC.actor.apply(state.target_actor_params, obs)
+    d_gauss = td3.target_action(TD3_SPEC, state, obs, key) - mu
+    bug = td3.TD3Spec(**{**TD3_SPEC.__dict__, "uniform_target_noise": True})
+    d_unif = td3.target_action(bug, state, obs, key) - mu
+    assert abs(float(d_gauss.mean())) < 0.02 and 0.18 < float(d_gauss.std()) < 0.22
+    assert float(d_unif.min()) >= -1e-6 and float(d_unif.max()) <= 0.2 + 1e-6
+    assert abs(float(d_unif.mean()) - 0.1) < 0.01
+    assert float(jnp.max(jnp.abs(td3.target_action(DDPG_SPEC, state, obs, key) - mu))) == 0.0
+
+
+def test_from_config_ddpg_and_traced_defaults():
+    spec = td3.from_config(TD3Config(algo="ddpg", actor_lr=1e-3, max_grad_norm=1.0), 3, 1)
+    assert (spec.num_critics, spec.target_smoothing, spec.policy_delay) == (1, False, 1)
+    state = td3.init(spec, jax.random.PRNGKey(0))
+    assert float(state.hyper.actor_lr) == pytest.approx(1e-3) and float(state.hyper.max_grad_norm) == 1.0
+    hash(spec)  # usable as a static argument
+
+
+def _td3_buffer(key, n=64):
+    k1, k2, k3 = jax.random.split(key, 3)
+    ex = td3.Transition(jnp.zeros(2), jnp.zeros(1), jnp.zeros(()), jnp.zeros(2), jnp.zeros((), bool))
+    data = td3.Transition(
+        obs=jax.random.normal(k1, (n, 2)), action=jax.random.uniform(k2, (n, 1), minval=-1, maxval=1),
+        reward=jax.random.normal(k3, (n,)), next_obs=jax.random.normal(k1, (n, 2)) * 0.5,
+        terminal=jnp.arange(n) % 5 == 0,
+    )
+    return replay.add(replay.init(128, ex), data, jnp.ones(n, bool))
+
+
+def _td3_run(key, hyper):
+    k_init, k_buf, k_up = jax.random.split(key, 3)
+    state = td3.init(TD3_SPEC, k_init, hyper)
+    return td3.update_many(TD3_SPEC, state, _td3_buffer(k_buf), k_up, 7)[0]
+
+
+def _close(a, b):
+    for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b), strict=True):
+        np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6)
+
+
+def _hypers(defaults, **values):
+    """Two learners' hyperparameters ([2] arrays): defaults, overridden by ``values`` (lists of 2)."""
+    h = defaults.replace(**{k: jnp.asarray(v, jnp.float32) for k, v in values.items()})
+    return jax.tree_util.tree_map(lambda x: jnp.broadcast_to(jnp.asarray(x, jnp.float32), (2,)), h)
+
+
+_row = lambda tree, i: jax.tree_util.tree_map(lambda x: x[i], tree)
+# One compiled single run and one compiled 2-wide vmapped run per learner, shared by the tests below.
+td3_single = jax.jit(_td3_run)
+td3_batched = jax.jit(jax.vmap(_td3_run))
+
+
+def test_td3_determinism_and_vmapped_seed_equals_single_run():
+    keys = jax.random.split(jax.random.PRNGKey(5), 2)
+    hyper = _hypers(TD3_SPEC.defaults)
+    batched = td3_batched(keys, hyper)
+    _close(td3_single(keys[1], _row(hyper, 1)), td3_single(keys[1], _row(hyper, 1)))
+    for i in range(2):
+        _close(_row(batched, i), td3_single(keys[i], _row(hyper, i)))
+    assert int(batched.step[0]) == 7
+    # different seeds give different learners (the test can fail)
+    k = batched.actor_params["params"]["MLP_0"]["Dense_0"]["kernel"]
+    assert not np.allclose(k[0], k[1])
+
+
+def test_td3_vmap_over_learning_rates_equals_separate_runs():
+    key = jax.random.PRNGKey(2)
+    hyper = _hypers(TD3_SPEC.defaults, critic_lr=[1e-4, 3e-3], actor_lr=[1e-4, 3e-3], target_noise=[0.1, 0.3])
+    batched = td3_batched(jnp.stack([key, key]), hyper)
+    for i in range(2):
+        _close(_row(batched, i), td3_single(key, _row(hyper, i)))
+    k = batched.critic_params["params"]["VmapMLP_0"]["Dense_0"]["kernel"]
+    assert not np.allclose(k[0], k[1])
+
+
+# ---------------------------------------------------------------------------------------------------
+# PPO
+
+def _rollout(**kw):
+    n, t = np.shape(kw["mask"])
+    base = dict(
+        obs=jnp.zeros((n, t, 1)), action=jnp.zeros((n, t, 1)), log_prob=jnp.zeros((n, t)),
+        value=jnp.zeros((n, t)), reward=jnp.zeros((n, t)), terminal=jnp.zeros((n, t), bool),
+        bootstrap_value=jnp.zeros((n,)),
+    )
+    base.update({k: jnp.asarray(v) for k, v in kw.items()})
+    return ppo.Rollout(**base)
+
+
+def test_gae_reward_only_at_last_step_by_hand():
+    # Alice: 3 valid steps, reward at her last (terminal) step, one padded step with garbage.
+    r = _rollout(
+        reward=[[0.0, 0.0, 1.0, 5.0]], value=[[0.5, 0.6, 0.7, 3.0]],
+        mask=[[True, True, True, False]], terminal=[[False, False, True, True]],
+        bootstrap_value=jnp.array([9.0]),
+    )
+    adv, ret = ppo.gae(r, 0.9, 0.8)
+    # delta2 = 1 - 0.7 = 0.3; delta1 = 0.9*0.7 - 0.6 = 0.03; delta0 = 0.9*0.6 - 0.5 = 0.04
+    # A2 = 0.3; A1 = 0.03 + 0.72*0.3 = 0.246; A0 = 0.04 + 0.72*0.246 = 0.21712
+    np.testing.assert_allclose(adv[0], [0.21712, 0.246, 0.3, 0.0], rtol=1e-5)
+    np.testing.assert_allclose(ret[0], [0.71712, 0.846, 1.0, 0.0], rtol=1e-5)
+
+
+def test_gae_truncation_and_done_mid_row_by_hand():
+    # Row 0: two valid steps then padding, truncated (not terminal): bootstrap from bootstrap_value.
+    # Row 1: two episodes in one row: done (truncated) after step 0, bootstrap [1, 0]; then step 1-2.
+    g, lam = 0.5, 0.5
+    r = _rollout(
+        reward=[[1.0, 2.0, 0.0], [1.0, 1.0, 1.0]], value=[[1.0, 1.0, 7.0], [2.0, 4.0, 2.0]],
+        mask=[[True, True, False], [True, True, True]],
+        terminal=jnp.zeros((2, 3), bool), done=[[False, False, False], [True, False, False]],
+        bootstrap_value=[[0.0, 3.0, 0.0], [6.0, 0.0, 8.0]],
+    )
+    adv, _ = ppo.gae(r, g, lam)
+    # row 0: d1 = 2 + .5*3 - 1 = 2.5; d0 = 1 + .5*1 - 1 = .5; A0 = .5 + .25*2.5 = 1.125
+    np.testing.assert_allclose(adv[0], [1.125, 2.5, 0.0], rtol=1e-6)
+    # row 1: d0 = 1 + .5*6 - 2 = 2 (episode ends); d2 = 1 + .5*8 - 2 = 3; d1 = 1 + .5*2 - 4 = -2
+    #        A1 = -2 + .25*3 = -1.25
+    np.testing.assert_allclose(adv[1], [2.0, -1.25, 3.0], rtol=1e-6)
+
+
+PPO_SPEC = ppo.PPOSpec(obs_dim=1, action_dim=1, hidden=32, layers=2, epochs=4, num_minibatches=2)
+PPO_PROBE = {"lr": 3e-3, "gamma": 0.8, "gae_lambda": 0.9}
+
+
+def _collect(spec, state, key, obs, reward_fn, mask, terminal):
+    """Fills log-probs/values from the current policy for a fixed-layout probe rollout."""
+    a, logp, v = ppo.act(spec, state, obs, key)
+    return ppo.Rollout(
+        obs=obs, action=a, log_prob=logp, value=v, reward=reward_fn(a), mask=mask, terminal=terminal,
+        bootstrap_value=jnp.zeros(obs.shape[0]),
+    )
+
+
+@partial(jax.jit, static_argnums=(0, 5, 6))
+def ppo_probe_train(spec, state, obs, mask, terminal, reward_fn, n, key):
+    def body(s, k):
+        k_a, k_u = jax.random.split(k)
+        s, m = ppo.update(spec, s, _collect(spec, s, k_a, obs, reward_fn, mask, terminal), k_u)
+        return s, m
+
+    return jax.lax.scan(body, state, jax.random.split(key, n))
+
+
+def _last_step_reward(a):
+    n, t = a.shape[:2]
+    return jnp.zeros((n, t)).at[:, 1].set(1.0)  # rewarded at the last valid step (t = 1)
+
+
+def _reward_one(a):
+    return jnp.ones(a.shape[:2])
+
+
+def _reward_is_action(a):
+    return a[..., 0]
+
+
+def test_ppo_probe_one_step_value_to_one():
+    n = 8
+    obs, mask, term = jnp.ones((n, 1, 1)), jnp.ones((n, 1), bool), jnp.ones((n, 1), bool)
+    state = ppo.init(PPO_SPEC, jax.random.PRNGKey(0), PPO_PROBE)
+    state, _ = ppo_probe_train(PPO_SPEC, state, obs, mask, term, _reward_one, 100, jax.random.PRNGKey(1))
+    np.testing.assert_allclose(ppo.value(PPO_SPEC, state, jnp.ones((1, 1))), 1.0, atol=0.05)
+
+
+def test_ppo_probe_two_step_reward_only_at_last_step_with_padding():
+    # Each row: s0 (obs -1) -> s1 (obs +1), reward 1 only at s1 (terminal), then 2 padded steps.
+    n = 8
+    obs = jnp.tile(jnp.array([-1.0, 1.0, 50.0, -50.0])[None, :, None], (n, 1, 1))
+    mask = jnp.tile(jnp.array([True, True, False, False]), (n, 1))
+    term = jnp.tile(jnp.array([False, True, False, False]), (n, 1))
+    state = ppo.init(PPO_SPEC, jax.random.PRNGKey(0), PPO_PROBE)
+    key = jax.random.PRNGKey(1)
+    state, _ = ppo_probe_train(PPO_SPEC, state, obs, mask, term, _last_step_reward, 150, key)
+    v = ppo.value(PPO_SPEC, state, jnp.array([[-1.0], [1.0]]))
+    np.testing.assert_allclose(v, [0.8, 1.0], atol=0.05)
+
+
+def test_ppo_policy_moves_towards_reward():
+    n = 32
+    obs, mask, term = jnp.ones((n, 1, 1)), jnp.ones((n, 1), bool), jnp.ones((n, 1), bool)
+    state = ppo.init(PPO_SPEC, jax.random.PRNGKey(0), PPO_PROBE)
+    state, _ = ppo_probe_train(PPO_SPEC, state, obs, mask, term, _reward_is_action, 60, jax.random.PRNGKey(1))
+    mean, _, _ = ppo.act(PPO_SPEC, state, jnp.ones((1, 1)))
+    assert float(mean[0, 0]) > 0.5
+
+
+def _ppo_random_rollout(key, n=4, t=6):
+    ks = jax.random.split(key, 6)
+    lengths = jnp.array([6, 3, 1, 4])
+    mask = jnp.arange(t)[None] < lengths[:, None]
+    return ppo.Rollout(
+        obs=jax.random.normal(ks[0], (n, t, 1)), action=jax.random.normal(ks[1], (n, t, 1)),
+        log_prob=-1.0 + 0.1 * jax.random.normal(ks[2], (n, t)), value=jax.random.normal(ks[3], (n, t)),
+        reward=jax.random.normal(ks[4], (n, t)), mask=mask,
+        terminal=jnp.arange(t)[None] == lengths[:, None] - 1,
+        bootstrap_value=jax.random.normal(ks[5], (n,)),
+    )
+
+
+def test_ppo_masked_steps_contribute_nothing():
+    r = _ppo_random_rollout(jax.random.PRNGKey(0))
+    pad = ~r.mask
+    junk = lambda x, s: jnp.where(pad.reshape(pad.shape + (1,) * (x.ndim - 2)), s, x)
+    r2 = r.replace(obs=junk(r.obs, 1e3), action=junk(r.action, -7.0), log_prob=junk(r.log_prob, jnp.nan),
+                   value=junk(r.value, 1e4), reward=junk(r.reward, jnp.nan))
+    state = ppo.init(PPO_SPEC, jax.random.PRNGKey(1))
+    upd = jax.jit(partial(ppo.update, PPO_SPEC))
+    a, ma = upd(state, r, jax.random.PRNGKey(2))
+    b, mb = upd(state, r2, jax.random.PRNGKey(2))
+    _close(a.params, b.params)
+    assert all(np.isfinite(float(v)) for v in mb.values())
+    # and the valid steps do matter (the test can fail)
+    c, _ = upd(state, r.replace(reward=r.reward + r.mask * 1.0 * jnp.arange(6)), jax.random.PRNGKey(2))
+    kernel = lambda st: st.params["params"]["pi"]["Dense_0"]["kernel"]
+    assert not np.allclose(kernel(c), kernel(a))
+
+
+def _ppo_run(key, hyper):
+    k_init, k_data, k_up = jax.random.split(key, 3)
+    state = ppo.init(PPO_SPEC, k_init, hyper)
+    state, _ = ppo.update(PPO_SPEC, state, _ppo_random_rollout(k_data), k_up)
+    return state
+
+
+ppo_single = jax.jit(_ppo_run)
+ppo_batched = jax.jit(jax.vmap(_ppo_run))
+
+
+def test_ppo_determinism_and_vmapped_seed_equals_single_run():
+    keys = jax.random.split(jax.random.PRNGKey(7), 2)
+    hyper = _hypers(PPO_SPEC.defaults)
+    batched = ppo_batched(keys, hyper)
+    _close(ppo_single(keys[0], _row(hyper, 0)), ppo_single(keys[0], _row(hyper, 0)))
+    for i in range(2):
+        _close(_row(batched, i), ppo_single(keys[i], _row(hyper, i)))
+    k = batched.params["params"]["pi"]["Dense_0"]["kernel"]
+    assert not np.allclose(k[0], k[1])
+
+
+def test_ppo_vmap_over_hyperparameters_equals_separate_runs():
+    key = jax.random.PRNGKey(4)
+    hyper = _hypers(PPO_SPEC.defaults, lr=[3e-4, 1e-2], ent_coef=[0.0, 0.05], clip_eps=[0.1, 0.3])
+    batched = ppo_batched(jnp.stack([key, key]), hyper)
+    for i in range(2):
+        _close(_row(batched, i), ppo_single(key, _row(hyper, i)))
+    k = batched.params["params"]["pi"]["Dense_0"]["kernel"]
+    assert not np.allclose(k[0], k[1])
+
+
+def test_ppo_from_config_and_minibatch_check():
+    spec = ppo.from_config(PPOConfig(num_minibatches=5, hidden=8), obs_dim=1, action_dim=1)
+    state = ppo.init(spec, jax.random.PRNGKey(0))
+    assert float(state.hyper.lr) == pytest.approx(PPOConfig().lr)
+    np.testing.assert_array_equal(state.params["params"]["log_std"], 0.0)  # std 1 at init
+    with pytest.raises(ValueError, match="minibatches"):
+        ppo.update(spec, state, _ppo_random_rollout(jax.random.PRNGKey(0)), jax.random.PRNGKey(1))
