@@ -8,6 +8,14 @@ Imported first by ``asp_jax/__init__.py``.
 - A persistent compilation cache (``JAX_COMPILATION_CACHE_DIR``, default ``~/.cache/asp_jax/jax``)
   so a second run of the same program skips compilation; set it to an empty string to disable.
 - MJX prints two lines at import when NVIDIA Warp is absent (it is optional); we import it quietly.
+- jaxlib 0.10.x / 0.11.0 deadlock on CPU when several *batched* LAPACK QR calls run at once: each
+  kernel (``lapack_*geqrf_ffi`` / ``*orgqr_ffi``) fans its batch out to XLA's intra-op thread pool
+  (``jax::ParallelBatchMap``) and blocks until done, and when independent QR thunks occupy every
+  pool thread nothing is left to run the fanned-out work (seen as a hang in
+  ``jax.jit(jax.vmap(prog.init))`` with 2+ seeds and PPO's orthogonal init, hidden 128, on 2 cores).
+  ``serialize_cpu_qr_batches`` lowers a batched QR on CPU as a loop over the batch of unbatched
+  LAPACK calls, which never touch the pool; the per-matrix LAPACK calls and so the results are
+  unchanged (bitwise). Later jaxlib releases compile the parallel path out; there we do nothing.
 """
 
 from __future__ import annotations
@@ -65,8 +73,61 @@ def quiet_import_mjx() -> None:
         print(leftover)
 
 
+def _jaxlib_has_parallel_lapack_batches() -> bool:
+    try:
+        import jaxlib
+
+        v = tuple(int(p) for p in jaxlib.__version__.split(".")[:3])
+    except Exception:  # pragma: no cover - unparsable version: be safe, serialise
+        return True
+    return (0, 10, 0) <= v < (0, 11, 1)
+
+
+def serialize_cpu_qr_batches() -> bool:
+    """Lowers batched ``geqrf``/``householder_product`` (QR) on CPU as ``lax.map`` over the batch
+    (see the module docstring). Returns whether the lowering was patched."""
+    if os.environ.get("ASP_JAX_SERIAL_LAPACK", "1") == "0" or not _jaxlib_has_parallel_lapack_batches():
+        return False
+    try:
+        import math
+
+        from jax import lax
+        from jax._src.interpreters import mlir
+        from jax._src.lax import linalg
+    except ImportError:  # pragma: no cover - private API moved
+        return False
+    cpu_rules = mlir._platform_specific_lowerings["cpu"]
+    patched = False
+    for prim in (linalg.geqrf_p, linalg.householder_product_p):
+        entry = cpu_rules.get(prim)
+        if entry is None or getattr(entry.rule, "_asp_jax_serial", False):
+            continue
+        multiple = prim.multiple_results
+
+        def rule(ctx, *args, _orig=entry.rule, _prim=prim, _multiple=multiple, **params):
+            batch = ctx.avals_in[0].shape[:-2]
+            if math.prod(batch) <= 1:
+                return _orig(ctx, *args, **params)
+            nb = len(batch)
+
+            def serial(*xs):
+                flat = [x.reshape((-1,) + x.shape[nb:]) for x in xs]
+                out = lax.map(lambda ys: _prim.bind(*ys, **params), flat)
+                outs = out if _multiple else [out]
+                outs = [o.reshape(batch + o.shape[1:]) for o in outs]
+                return outs if _multiple else outs[0]
+
+            return mlir.lower_fun(serial, multiple_results=_multiple)(ctx, *args)
+
+        rule._asp_jax_serial = True
+        mlir.register_lowering(prim, rule, platform="cpu", inline=entry.inline)
+        patched = True
+    return patched
+
+
 def fusion_emitters_disabled() -> bool:
     return f"{FUSION_FLAG}=false" in os.environ.get("XLA_FLAGS", "")
 
 
 configure_xla_flags()
+serialize_cpu_qr_batches()

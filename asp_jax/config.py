@@ -78,7 +78,7 @@ class EnvConfig:
     success_radius: float = _f(0.05, doc="goal reached within this distance", lo=0.0, lo_open=True)
     physics: str = _f(
         "mjx", choices=("mjx", "fast"),
-        doc="ur3e: mjx = every physics step by MJX; fast = 9 of 10 substeps by an equivalent chain solver (2-3x faster)",
+        doc="ur3e: mjx = every physics step by MJX; fast = 9 of 10 substeps by an equivalent chain solver (2-3x)",
     )
 
 
@@ -155,7 +155,7 @@ class TrainConfig:
     updates_ratio: float = _f(1.0, lo=0.0, doc="scales Bob's updates per iteration (thesis rate x B x ratio)")
     cpu_fusion_emitters: str = _f(
         "auto", choices=("auto", "enabled", "disabled"),
-        doc="XLA CPU fusion emitters for the training program; auto = disabled for MJX envs (100x faster), else enabled",
+        doc="XLA CPU fusion emitters for the training program; auto = disabled for MJX envs (100x), else enabled",
     )
 
 

@@ -17,9 +17,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from asp_jax import checkpoint, config as C
+from asp_jax import checkpoint
+from asp_jax import config as C
 from asp_jax.agents import ppo, td3
-from asp_jax.envs import make_from_config
 from asp_jax.errors import UserError
 
 

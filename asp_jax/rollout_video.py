@@ -58,10 +58,10 @@ def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, 
         start = obs0[e][None, :6]
         if alice is not None:
             qa = np.concatenate([start, obs_a[e][mask_a[e], :6]])
-            eps.append({"qpos": qa, "goal": goals[e], "label": f"alice: proposing goal {e + 1}",
+            eps.append({"qpos": qa, "goal": goals[e], "label": f"proposing goal {e + 1}",
                         "success": bool(success[e]), "role": "alice"})
         qb = np.concatenate([start, obs_b[e][mask_b[e], :6]])
-        eps.append({"qpos": qb, "goal": goals[e], "label": f"bob: goal {e + 1}", "success": bool(success[e]),
+        eps.append({"qpos": qb, "goal": goals[e], "label": f"goal {e + 1}", "success": bool(success[e]),
                     "role": "bob"})
     return eps, env
 

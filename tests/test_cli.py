@@ -58,7 +58,8 @@ def test_train_writes_a_complete_run(run_dir):
         im = Image.open(p)
         rgb = np.asarray(im.convert("RGB")).reshape(-1, 3)
         assert im.size[0] > 300 and len(np.unique(rgb, axis=0)) > 20
-    assert "td3:\n" in (run_dir / "config.yaml").read_text() and "expl_noise: 0.3" in (run_dir / "config.yaml").read_text()
+    saved = (run_dir / "config.yaml").read_text()
+    assert "td3:\n" in saved and "expl_noise: 0.3" in saved
 
 
 def test_eval_reproduces_last_evaluation(run_dir, capsys, tmp_path):

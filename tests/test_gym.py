@@ -1,15 +1,16 @@
 """The Gymnasium GoalEnvs (asp_jax.gym): API checks, agreement with the JAX envs, reset options, bad input.
 
 MJX vs MuJoCo C (same models/ur3e.xml, same initial state and actions, 50 decisions of random actions):
-- with the actuators' force limits removed (both envs load the same modified model) the trajectories agree
-  to float32 precision: measured max |diff| over 3 x 100 decisions q 1.4e-6 rad, qdot 1.3e-5 rad/s,
-  ee 4.8e-7 m. Tolerances: q 1e-4 rad, qdot 1e-3 rad/s, ee 1e-5 m, reward 1e-5.
-- on the real model they do not: ±3° target changes saturate the torque limits (kp * 0.052 rad = 335-419 Nm
-  on base/shoulder vs 54 Nm) and MJX's implicitfast integrator keeps the actuators' kv damping in its
-  implicit term when the force is clamped (mujoco.mjx._src.derivative.deriv_smooth_vel ignores
-  forcerange), while MuJoCo C drops it for clamped actuators. Measured gap over 3 x 100 decisions: q up
-  to 0.027 rad, qdot 0.89 rad/s, ee 0.017 m (0.0024 m after 10 decisions). ``test_mjx_agreement_real_model``
-  bounds that gap; the strict version is an xfail that turns into a failure once the two agree.
+the trajectories agree to float32 precision. Measured max |diff| over 3 x 100 decisions (MJX env, both
+physics="fast" and "mjx"): q 2.9e-6 rad, qdot 1.2e-5 rad/s, ee 7.5e-7 m. Tolerances: q 2e-5 rad,
+qdot 2e-4 rad/s, ee 5e-6 m, reward 5e-6; the reset observation and the done flags are identical.
+
+This holds although the UR3e's torque limits bind all the time (a ±3° target change asks base/shoulder for
+kp * 0.052 rad = 272 / 340 Nm vs 54 Nm): the model clamps torque with the joints' actuatorfrcrange, which
+MuJoCo C and MJX integrate alike. With the clamp on the actuators (forcerange) instead, MuJoCo C drops a
+clamped actuator's kv from its implicit velocity derivative while MJX keeps it (mjx deriv_smooth_vel
+ignores forcerange), and the two diverged by up to 0.027 rad / 0.017 m over 100 decisions (the model
+before this change; ``test_actuator_forcerange_would_diverge`` shows the mechanism on one step).
 """
 
 from __future__ import annotations
@@ -27,7 +28,8 @@ import asp_jax.gym as G
 from asp_jax.envs import ur3e_task as task
 
 T = 50
-FLOAT_TOL = {"q": 1e-4, "qd": 1e-3, "ee": 1e-5}
+FLOAT_TOL = {"q": 2e-5, "qd": 2e-4, "ee": 5e-6}
+REWARD_TOL = 5e-6
 SLICES = {"q": task.OBS_QPOS, "qd": task.OBS_QVEL, "ee": task.OBS_EE}
 
 
@@ -73,16 +75,6 @@ def test_truncated_by_time_limit_not_terminated():
 
 
 # -- agreement with the MJX env ---------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def no_limit_xml(tmp_path_factory):
-    spec = mujoco.MjSpec.from_file(str(task.model_path()))
-    for a in spec.actuators:
-        a.forcelimited = mujoco.mjtLimited.mjLIMITED_FALSE
-    path = tmp_path_factory.mktemp("model") / "ur3e_no_force_limits.xml"
-    path.write_text(spec.to_xml())
-    return str(path)
-
-
 def _compiled_mjx_rollout(model_path):
     from asp_jax.envs.ur3e import UR3e
 
@@ -114,21 +106,12 @@ def _gaps(model_path, trials=2):
         steps = [genv.step(a) for a in actions]
         gobs = np.stack([s[0]["observation"] for s in steps])
         grew = np.array([s[1] for s in steps])
-        assert np.array_equal(np.array([s[2] for s in steps]), done.astype(bool)) or model_path is None
+        assert np.array_equal(np.array([s[2] for s in steps]), done.astype(bool))
         gaps["reset"] = max(gaps["reset"], float(np.abs(g0["observation"] - obs0).max()))
         gaps["reward"] = max(gaps["reward"], float(np.abs(grew - rew).max()))
         for k, sl in SLICES.items():
             gaps[k] = max(gaps[k], float(np.abs(gobs[:, sl] - obs[:, sl]).max()))
     return gaps
-
-
-def test_mjx_agreement_float_precision(no_limit_xml):
-    """Same task logic in both envs: on a model without torque saturation they agree to float32."""
-    gaps = _gaps(no_limit_xml)
-    assert gaps["reset"] < 1e-6, gaps
-    assert gaps["reward"] < 1e-5, gaps
-    for k, tol in FLOAT_TOL.items():
-        assert gaps[k] < tol, (k, gaps)
 
 
 @pytest.fixture(scope="module")
@@ -137,17 +120,52 @@ def real_gaps():
 
 
 def test_mjx_agreement_real_model(real_gaps):
-    """The shipped model: the gap from MJX's clamped-actuator implicit damping stays bounded (measured
-    0.027 rad / 0.017 m at most over 100 decisions; bound 2x over 50)."""
+    """The shipped model: same reset, rewards and done flags; trajectories within 1e-4 rad / 1e-5 m."""
     assert real_gaps["reset"] < 1e-6, real_gaps
-    assert real_gaps["q"] < 0.06 and real_gaps["ee"] < 0.035, real_gaps
+    assert real_gaps["reward"] < 1e-5, real_gaps
+    assert real_gaps["q"] < 1e-4 and real_gaps["qd"] < 1e-3 and real_gaps["ee"] < 1e-5, real_gaps
 
 
-@pytest.mark.xfail(strict=True, reason="MJX implicitfast ignores actuator force clamping in its velocity "
-                   "derivative (mjx deriv_smooth_vel), MuJoCo C does not; the UR3e's torque limits bind")
 def test_mjx_agreement_real_model_float_precision(real_gaps):
+    """The shipped model, with its torque limits binding, agrees with MuJoCo C to float32 precision."""
+    assert real_gaps["reward"] < REWARD_TOL, real_gaps
     for k, tol in FLOAT_TOL.items():
         assert real_gaps[k] < tol, (k, real_gaps)
+
+
+def test_actuator_forcerange_would_diverge():
+    """Why the limits are on the joints: MuJoCo C keeps kv in its implicit step for a joint actuatorfrcrange
+    clamp (as MJX does for both), but drops it for an actuator at its forcerange. One physics step from rest
+    with a +3 deg base target, both kinds of clamp binding at 54 Nm."""
+    def base_qvel(spec_edit):
+        spec = mujoco.MjSpec.from_file(str(task.model_path()))
+        spec_edit(spec)
+        m = spec.compile()
+        d = mujoco.MjData(m)
+        d.ctrl[0] = task.MAX_DELTA
+        mujoco.mj_forward(m, d)
+        M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)  # armature included
+        mujoco.mj_step(m, d)
+        assert abs(d.qfrc_actuator[0]) == pytest.approx(54.0)
+        return d.qvel.copy(), M, m.opt.timestep, -m.actuator_biasprm[:, 2]
+
+    def to_actuator(spec):
+        spec.joints[0].actfrclimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        spec.actuators[0].forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        spec.actuators[0].forcerange = [-54.0, 54.0]
+
+    v_joint, M, dt, kv = base_qvel(lambda spec: None)
+    v_act, _, _, _ = base_qvel(to_actuator)
+    # From rest (no bias, the other servos at their targets): v = dt (M + dt diag(kv'))^-1 (54 e_0), with
+    # kv' = every servo's kv for the joint clamp, the base's kv left out for the actuator clamp.
+    f = np.zeros(len(v_joint))
+    f[0] = 54.0
+    kv_act = kv.copy()
+    kv_act[0] = 0.0
+    np.testing.assert_allclose(v_joint, dt * np.linalg.solve(M + dt * np.diag(kv), f), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(v_act, dt * np.linalg.solve(M + dt * np.diag(kv_act), f), rtol=1e-9, atol=1e-12)
+    assert v_act[0] > 1.5 * v_joint[0]  # dt kv = 1.65 vs M_00 ~ 1 kg m^2: a large difference
 
 
 # -- rewards ----------------------------------------------------------------------------------------

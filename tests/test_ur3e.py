@@ -64,8 +64,11 @@ def test_model_structure(mj):
     assert mj.nmesh == 0 and mj.neq == 0
     np.testing.assert_allclose(mj.jnt_range[:5], np.deg2rad(task.JOINT_RANGES_DEG), atol=1e-6)
     np.testing.assert_allclose(mj.body_mass[1:6], [1.98, 3.4445, 1.437, 0.871, 0.805])
-    np.testing.assert_allclose(mj.actuator_forcerange[:6, 1], [54, 54, 28, 9, 9, 9])
-    assert np.all(mj.actuator_forcelimited[:6])
+    # UR torque limits clamp the joint force (actuatorfrcrange), not the actuator (forcerange): MuJoCo C and
+    # MJX integrate a joint clamp alike but not an actuator clamp (models/ur3e.xml, tests/test_gym.py).
+    np.testing.assert_allclose(mj.jnt_actfrcrange[:6], [[-54, 54], [-54, 54], [-28, 28], [-9, 9], [-9, 9], [-9, 9]])
+    assert np.all(mj.jnt_actfrclimited) and not np.any(mj.actuator_forcelimited)
+    assert not np.any(mj.dof_damping)  # all damping is the servos' kv
     for i in range(6):  # position servos: force = kp (ctrl - q) - kv qdot
         assert mj.actuator_trnid[i, 0] == i and mj.actuator_biasprm[i, 1] == -mj.actuator_gainprm[i, 0]
 
@@ -286,7 +289,9 @@ def test_pd_tracks_3deg_step_within_one_period(mj, env, fns):
     poses = [np.zeros(5), np.array([0, np.pi / 2, 0, 0, -np.pi / 2])]
     poses += [rng.uniform(task.JOINT_LOW, task.JOINT_HIGH) for _ in range(8)]
     step = np.deg2rad(3.0)
+    limit = mj.jnt_actfrcrange[:5, 1]
     worst_res = worst_over = 0.0
+    peak = np.zeros(5)  # largest |torque applied to the stepped joint|
     for q0 in poses:
         for j in range(5):
             for sgn in (1.0, -1.0):
@@ -301,14 +306,41 @@ def test_pd_tracks_3deg_step_within_one_period(mj, env, fns):
                 for _ in range(2 * task.N_FRAMES):
                     mujoco.mj_step(mj, d)
                     err.append(sgn * (tgt - d.qpos[j]) / step)
+                    peak[j] = max(peak[j], abs(d.qfrc_actuator[j]))
                 worst_res = max(worst_res, abs(err[task.N_FRAMES - 1]))
                 worst_over = max(worst_over, -min(err))
     assert worst_res < 0.05, f"residual after one period {worst_res:.3f} of the step"
     assert worst_over < 0.02, f"overshoot {worst_over:.3f} of the step"
+    # torque limits respected, and they bind on base/shoulder (kp * 3 deg = 272 / 340 Nm > 54 Nm)
+    assert np.all(peak <= limit + 1e-9), peak
+    np.testing.assert_allclose(peak[:2], limit[:2])
     # the same through the MJX env (float32): one decision of +1 on the shoulder from home
     s = fns["reset"](jax.random.PRNGKey(0), env.home_init(), env.sample_goal(jax.random.PRNGKey(1)))
     s = fns["step"](s, jnp.array([0.0, 1.0, 0.0, 0.0, 0.0]))
     assert float(s.obs[1]) == pytest.approx(step, rel=0.05)
+
+
+def test_fast_physics_matches_mjx(env, fns):
+    """``physics="fast"`` (9 substeps by ChainDynamics) vs ``"mjx"`` (all by mjx.step): same batched rollout
+    (8 random inits, 20 decisions of random actions, every other one saturating, so torque limits bind).
+    Measured max |diff| (CPU, float32): qpos 1.4e-6 rad, qvel 1.4e-5 rad/s, ee 5.1e-7 m, reward 2.7e-7.
+    Tolerances: qpos 2e-5 rad, qvel 2e-4 rad/s, ee 5e-6 m, reward 5e-6."""
+    B, T = 8, 20
+    keys = jax.random.split(jax.random.PRNGKey(11), B)
+    acts = jax.random.uniform(jax.random.PRNGKey(12), (T, B, 5), minval=-1.0, maxval=1.0)
+    acts = acts.at[::2].set(2.0 * jnp.sign(acts[::2]))
+    assert env.physics == "fast"
+    mjx_step = jax.jit(jax.vmap(UR3e(reward="dense", physics="mjx").step))
+    s_fast = s_mjx = fns["vreset"](keys, jax.vmap(env.sample_init)(keys), jax.vmap(env.sample_goal)(keys))
+    max_qvel = 0.0
+    for t in range(T):
+        s_fast, s_mjx = fns["vstep"](s_fast, acts[t]), mjx_step(s_mjx, acts[t])
+        for sl, tol in ((task.OBS_QPOS, 2e-5), (task.OBS_QVEL, 2e-4), (task.OBS_EE, 5e-6)):
+            np.testing.assert_allclose(s_fast.obs[:, sl], s_mjx.obs[:, sl], rtol=0, atol=tol, err_msg=f"t={t}")
+        np.testing.assert_allclose(s_fast.reward, s_mjx.reward, rtol=0, atol=5e-6)
+        np.testing.assert_array_equal(s_fast.done, s_mjx.done)
+        max_qvel = max(max_qvel, float(jnp.max(jnp.abs(s_mjx.obs[:, task.OBS_QVEL]))))
+    assert max_qvel > 0.3  # the arm really moves
 
 
 def _device_put_replicated(x, devices):
