@@ -16,7 +16,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from asp_jax import config as C, train
+from asp_jax import config as C
+from asp_jax import train
 from asp_jax.program import Program
 
 DEFAULTS = ["curriculum.name=random", "train.num_envs=10", "train.eval_every=50", "td3.train_freq_unit=episode",
