@@ -43,7 +43,7 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
     step = latest_step(run_dir) if step is None else step
     if step is None:
         raise FileNotFoundError(f"{run_dir / 'checkpoints'}: no checkpoint to restore")
-    abstract = jax.tree.map(ocp.utils.to_shape_dtype_struct, like)
+    abstract = jax.tree.map(_abstract, like)
     with _manager(run_dir, create=False) as mngr:
         meta = mngr.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
         if expect_config is not None and meta.get("config") != expect_config:
@@ -58,6 +58,15 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
                 f"{run_dir}: checkpoint {step} does not match this program's state: {e}"
             ) from None
     return out["state"], meta
+
+
+def _abstract(x):
+    """Shape, dtype and target sharding of a leaf; leaves without one go to the default device, so a
+    checkpoint written on several devices (or processes) restores on one."""
+    sh = getattr(x, "sharding", None)
+    if sh is None:
+        sh = jax.sharding.SingleDeviceSharding(jax.devices()[0])
+    return jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sh)
 
 
 def _first_difference(a: dict, b: dict, prefix: str = "") -> str:

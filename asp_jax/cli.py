@@ -25,19 +25,101 @@ def _load_config(args):
     return C.load(args.config, overrides)
 
 
-def cmd_train(args) -> int:
-    from asp_jax import train
+AUTO_HOST_DEVICES = 8
 
+
+def _start_devices(args, seeds: int) -> None:
+    """``--devices`` and ``--coordinator``: both must take effect before jax creates its backends.
+
+    Without ``--devices`` a single-process run asks XLA for one CPU device per seed (at most
+    ``AUTO_HOST_DEVICES``): on CPU each device runs its seeds on its own thread, which measured 1.6x
+    faster than one device for 4-5 seeds on 2 cores (bench/README.md); on GPUs the flag has no effect
+    and the seeds go over the GPUs. ``XLA_FLAGS`` with a device count of its own wins."""
+    import os
+
+    from asp_jax import sharding
+
+    multi = (args.coordinator, args.num_processes, args.process_id)
+    if args.devices is None and all(v is None for v in multi) and sharding.DEVICE_FLAG not in \
+            os.environ.get("XLA_FLAGS", ""):
+        try:
+            sharding.set_host_devices(max(1, min(seeds, AUTO_HOST_DEVICES)))
+        except RuntimeError:
+            pass  # jax already running (e.g. called from Python after other work): keep its devices
+    if args.devices is not None:
+        if args.devices < 1:
+            raise UserError(f"--devices {args.devices}: must be >= 1")
+        try:
+            sharding.set_host_devices(args.devices)  # CPU: expose that many host devices (no effect on GPUs)
+        except RuntimeError as e:
+            raise UserError(str(e)) from None
+    if any(v is not None for v in multi):
+        if any(v is None for v in multi):
+            raise UserError("a multi-process run needs all of --coordinator HOST:PORT, --num-processes N, "
+                            "--process-id I")
+        if not 0 <= args.process_id < args.num_processes:
+            raise UserError(f"--process-id {args.process_id}: must be in 0..{args.num_processes - 1}")
+        import jax
+
+        jax.distributed.initialize(coordinator_address=args.coordinator, num_processes=args.num_processes,
+                                   process_id=args.process_id)
+
+
+def _saved_seeds(run_dir: Path) -> int:
+    from asp_jax import config as C
+
+    try:
+        return C.load(Path(run_dir) / "config.yaml").train.seeds
+    except UserError:
+        return 1  # resume() reports the problem
+
+
+def cmd_train(args) -> int:
     if args.resume is not None:
         if args.config is not None or args.overrides or args.seeds is not None:
             raise UserError("--resume DIR continues a run with its saved config; give no CONFIG, --set or --seeds")
-        summary = train.resume(args.resume, progress=not args.no_progress)
-    else:
-        if args.config is None:
-            raise UserError("train needs a CONFIG (or --resume DIR)")
-        cfg = _load_config(args)
-        summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots)
-    train.print_summary(summary)
+    elif args.config is None:
+        raise UserError("train needs a CONFIG (or --resume DIR)")
+    cfg = None if args.resume is not None else _load_config(args)  # validate before starting anything
+    seeds = cfg.train.seeds if cfg is not None else _saved_seeds(args.resume)
+    _start_devices(args, seeds)
+    from asp_jax import train
+
+    per_process = None if args.devices is None else args.devices
+    if args.num_processes is not None and per_process is not None:
+        per_process *= args.num_processes  # --devices counts this process's devices
+    try:
+        if cfg is None:
+            summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
+                                   devices=per_process)
+        else:
+            summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots,
+                                devices=per_process)
+    except ValueError as e:
+        if "devices" in str(e) or "seeds" in str(e):
+            raise UserError(str(e)) from None
+        raise
+    if train.is_main_process():
+        train.print_summary(summary)
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from asp_jax import sweep
+
+    if args.trials < 1:
+        raise UserError(f"--trials {args.trials}: must be >= 1")
+    cfg = _load_config(args)
+    from asp_jax import sharding
+
+    try:  # one CPU device per trial of a group, as for seeds in 'train' (no effect on GPUs)
+        sharding.set_host_devices(max(1, min(args.trials, AUTO_HOST_DEVICES)))
+    except RuntimeError:
+        pass
+    out = args.out or Path("runs") / f"sweep-{cfg.name}"
+    summary = sweep.run(cfg, out, trials=args.trials, space_name=args.space, rng_seed=args.sample_seed,
+                        rank_last=args.rank_last, progress=not args.no_progress)
+    sweep.print_ranking(summary, out)
     return 0
 
 
@@ -118,7 +200,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR from its last checkpoint")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (log lines instead)")
     p.add_argument("--no-plots", action="store_true", help="do not write plots at the end")
+    p.add_argument("--devices", type=int, metavar="N",
+                   help="split the seeds over N devices of this process (default: all jax sees; on CPU this "
+                        "exposes N host devices, each running its share of the seeds on its own thread); "
+                        "uses the largest divisor of the seed count <= N")
+    g = p.add_argument_group("multi-process (jax.distributed; every process runs the same command)")
+    g.add_argument("--coordinator", metavar="HOST:PORT", help="address of process 0")
+    g.add_argument("--num-processes", type=int, metavar="N")
+    g.add_argument("--process-id", type=int, metavar="I")
     p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("sweep", help="random hyperparameter search (thesis §7.1, Table 7.1 ranges); writes best.yaml",
+                       description="Random search: trials sharing static shapes train as one vmapped program.")
+    p.add_argument("config", type=Path, help="experiment YAML the trials start from")
+    p.add_argument("--trials", type=int, default=30, help="number of trials (thesis: ~30)")
+    p.add_argument("--space", default="thesis", choices=("thesis", "traced"),
+                   help="thesis: every range of Table 7.1; traced: only learning rate, noise, entropy and "
+                        "train frequency (one program for all trials)")
+    p.add_argument("--sample-seed", type=int, default=0, help="seed of the random search itself")
+    p.add_argument("--rank-last", type=int, default=3, help="rank by mean eval success of the last K evaluations")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--out", type=Path, help="sweep directory (default runs/sweep-<name>)")
+    p.add_argument("--no-progress", action="store_true")
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("config", help="validate a config and print it resolved")
     p.add_argument("config", type=Path, nargs="?")

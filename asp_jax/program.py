@@ -47,6 +47,7 @@ class SeedState:
     env_steps: jax.Array  # int32, Bob's env steps so far
     alice_env_steps: jax.Array  # int32
     evaluations: jax.Array  # int32, evaluations done
+    train_freq: jax.Array  # float32, td3.train_freq (traced, so a sweep can vmap over it)
 
 
 def bob_example(env) -> dict:
@@ -114,6 +115,7 @@ class Program:
             buffer=replay.init(self.cfg.td3.buffer_size, bob_example(self.env), check=False),
             window=jnp.full((self.num_envs,), self.cfg.ppo.max_steps, jnp.int32),
             iteration=zero, env_steps=zero, alice_env_steps=zero, evaluations=zero,
+            train_freq=jnp.asarray(self.cfg.td3.train_freq, jnp.float32),
         )
 
     # -- one iteration ----------------------------------------------------------------------------
@@ -201,7 +203,7 @@ class Program:
             }
 
         # BOB LEARNS
-        bob, m_td3 = self._bob_updates(st.bob, buffer, k_upd, bob_steps)
+        bob, m_td3 = self._bob_updates(st.bob, buffer, k_upd, bob_steps, st.train_freq)
         metrics |= {
             "train_success": jnp.mean(res_b.success.astype(jnp.float32)),
             "bob_ep_len": jnp.mean(res_b.length.astype(jnp.float32)),
@@ -213,10 +215,10 @@ class Program:
         )
         return st, metrics
 
-    def _num_updates(self, bob_steps: jax.Array) -> jax.Array:
+    def _num_updates(self, bob_steps: jax.Array, train_freq: jax.Array) -> jax.Array:
         t, B = self.cfg.td3, self.num_envs
         per = B if t.train_freq_unit == "episode" else bob_steps
-        return jnp.round(t.train_freq * self.cfg.train.updates_ratio * per).astype(jnp.int32)
+        return jnp.round(train_freq * self.cfg.train.updates_ratio * per).astype(jnp.int32)
 
     def _sample(self, buffer, key: jax.Array) -> dict:
         n = self.bob_spec.batch_size
@@ -225,9 +227,10 @@ class Program:
             return her.sample(self.env, buffer, key, n, cur.her_k, cur.her_strategy)
         return replay.sample(buffer, key, n)
 
-    def _bob_updates(self, bob, buffer, key: jax.Array, bob_steps: jax.Array) -> tuple[Any, dict]:
+    def _bob_updates(self, bob, buffer, key: jax.Array, bob_steps: jax.Array,
+                     train_freq: jax.Array) -> tuple[Any, dict]:
         ready = buffer.size >= max(self.bob_spec.batch_size, self.cfg.td3.learning_starts)
-        n = jnp.where(ready, self._num_updates(bob_steps), 0)
+        n = jnp.where(ready, self._num_updates(bob_steps, train_freq), 0)
 
         def body(i, carry):
             bob, acc = carry

@@ -96,4 +96,57 @@ def shard_batch(fn, mesh, args: tuple, in_axes=0, out_axes=0, **jit_kwargs):
     return jax.jit(fn, in_shardings=in_sh, out_shardings=out_sh, **jit_kwargs), placed
 
 
-__all__ = ["DEVICE_FLAG", "batch_mesh", "host_device_flags", "shard_batch"]
+def set_host_devices(n: int) -> None:
+    """Asks XLA for ``n`` CPU devices in this process (``XLA_FLAGS``). Only works before jax creates its
+    CPU backend; raises ``RuntimeError`` if that already happened with another count."""
+    import os
+
+    from asp_jax import _runtime
+
+    if _runtime._backend_initialised():
+        import jax
+
+        have = len(jax.devices("cpu"))
+        if have != n:
+            raise RuntimeError(f"jax already started with {have} CPU device(s); {n} must be asked for before "
+                               "the first computation (set ASP_JAX_HOST_DEVICES or XLA_FLAGS)")
+        return
+    os.environ["XLA_FLAGS"] = host_device_flags(n, os.environ.get("XLA_FLAGS", ""))
+
+
+def seed_devices(seeds: int, devices: int) -> int:
+    """How many devices the seed axis is split over: the largest divisor of ``seeds`` not above
+    ``devices`` (every device then holds the same number of whole seeds)."""
+    return max(k for k in range(1, max(1, min(seeds, devices)) + 1) if seeds % k == 0)
+
+
+def seed_mesh(seeds: int, devices: int | None = None, axis: str = "seeds"):
+    """A 1-D mesh for the seed axis over ``seed_devices(seeds, devices)`` of jax's devices (all processes'
+    devices in a multi-process run; ``devices=None``: all of them)."""
+    import jax
+    import numpy as np
+    from jax.sharding import Mesh
+
+    avail = jax.devices()
+    want = len(avail) if devices is None else devices
+    if want > len(avail):
+        raise ValueError(f"{want} devices asked for, jax sees {len(avail)} ({avail[0].platform})")
+    n = seed_devices(seeds, want)
+    if jax.process_count() > 1 and n != len(avail):
+        raise ValueError(f"{seeds} seeds cannot be split over all {len(avail)} devices of the "
+                         f"{jax.process_count()} processes; use a multiple of {len(avail)} seeds")
+    return Mesh(np.array(avail[:n]), (axis,))
+
+
+def leading_axis_sharding(mesh, tree):
+    """NamedSharding splitting axis 0 of every leaf of ``tree`` over ``mesh`` (the vmapped seed axis)."""
+    import jax
+    from jax.sharding import NamedSharding
+    from jax.sharding import PartitionSpec as P
+
+    spec = NamedSharding(mesh, P(mesh.axis_names[0]))
+    return jax.tree.map(lambda _: spec, tree)
+
+
+__all__ = ["DEVICE_FLAG", "batch_mesh", "host_device_flags", "leading_axis_sharding", "seed_devices", "seed_mesh",
+           "set_host_devices", "shard_batch"]

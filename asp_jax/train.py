@@ -32,7 +32,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from asp_jax import checkpoint, replay
+from asp_jax import checkpoint, replay, sharding
 from asp_jax import config as C
 from asp_jax.errors import UserError
 from asp_jax.files import atomic_save_npz, atomic_write_json, atomic_write_text, read_text
@@ -72,8 +72,14 @@ def default_run_dir(cfg: C.Config) -> Path:
 # ---------------------------------------------------------------------------------------------------
 
 
-def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots: bool = True) -> dict:
-    """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary."""
+def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots: bool = True,
+        devices: int | None = None, seeds: list[int] | None = None, init_hook=None) -> dict:
+    """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary.
+
+    ``devices``: how many of jax's devices the seed axis is split over (None: all; see ``sharding.seed_mesh``);
+    the result does not depend on it (tested). ``seeds`` and ``init_hook(state, prog) -> state`` are for
+    ``asp_jax.sweep`` (explicit seeds, per-seed hyperparameters written after init); such a run is marked
+    in ``sweep_group.json`` and cannot be resumed."""
     if cfg.curriculum.name == "none":
         from asp_jax import train_single
 
@@ -81,47 +87,88 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
         _prepare_dir(out_dir, cfg)
         return train_single.train_single(cfg, out_dir, cfg.train.seeds)
     out_dir = Path(out_dir or default_run_dir(cfg))
-    _prepare_dir(out_dir, cfg)
+    _prepare_dir(out_dir, cfg, write=is_main_process())
     from asp_jax.program import Program, bob_example
 
     prog = Program.build(cfg)
-    replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds)
-    seeds = seed_array(cfg)
-    state = jax.jit(jax.vmap(prog.init))(seeds)
-    return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots)
+    mesh = sharding.seed_mesh(cfg.train.seeds, devices)
+    replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds // jax.process_count())
+    if seeds is not None:
+        if len(seeds) != cfg.train.seeds:
+            raise ValueError(f"{len(seeds)} seeds given for train.seeds = {cfg.train.seeds}")
+        if is_main_process():
+            atomic_write_json(out_dir / "sweep_group.json", {"seeds": [int(s) for s in seeds]})
+        seeds = place(jnp.asarray(seeds, jnp.int32), mesh)
+    else:
+        seeds = place(seed_array(cfg), mesh)
+    init = jax.vmap(prog.init)
+    if init_hook is not None:
+        init = lambda s, f=init: init_hook(f(s), prog)
+    state = jax.jit(init, out_shardings=sharding.leading_axis_sharding(mesh, jax.eval_shape(init, seeds)))(seeds)
+    return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots, mesh=mesh)
 
 
-def resume(run_dir: Path, progress: bool = True, plots: bool = True) -> dict:
+def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: int | None = None) -> dict:
     run_dir = Path(run_dir)
     cfg_path = run_dir / "config.yaml"
     if not cfg_path.is_file():
         raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
     cfg = C.load(cfg_path)
+    if (run_dir / "sweep_group.json").exists():
+        raise RunError(f"{run_dir}: a group of an 'asp-jax sweep' (per-trial hyperparameters) cannot be resumed")
     if cfg.curriculum.name == "none":
         raise RunError(f"{run_dir}: resuming single-task runs (curriculum none) is not supported")
     from asp_jax.program import Program
 
     prog = Program.build(cfg)
-    seeds = seed_array(cfg)
+    mesh = sharding.seed_mesh(cfg.train.seeds, devices)
+    seeds = place(seed_array(cfg), mesh)
     like = jax.eval_shape(jax.vmap(prog.init), seeds)
+    like = jax.tree.map(lambda x, sh: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sh), like,
+                        sharding.leading_axis_sharding(mesh, like))
     try:
         state, meta = checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg))
     except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
         raise RunError(str(e)) from None
     chunk = int(meta["chunk"])
     episodes_done = chunk * cfg.train.eval_every
-    _truncate_outputs(run_dir, episodes_done)
+    if is_main_process():
+        _truncate_outputs(run_dir, episodes_done)
     return _loop(prog, state, seeds, run_dir, start_chunk=chunk, progress=progress, plots=plots,
-                 wall_offset=float(meta.get("wall_time", 0.0)))
+                 wall_offset=float(meta.get("wall_time", 0.0)), mesh=mesh)
 
 
 def seed_array(cfg: C.Config) -> jax.Array:
     return jnp.arange(cfg.train.seeds, dtype=jnp.int32) + cfg.train.seed
 
 
-def _prepare_dir(out_dir: Path, cfg: C.Config) -> None:
+def is_main_process() -> bool:
+    """Process 0 writes every file of a run (metrics, curriculum, summary, plots); in a multi-process
+    run the others only compute their shards and take part in checkpoints."""
+    return jax.process_index() == 0
+
+
+def place(x, mesh):
+    """``x`` (host values, identical in every process) split on its leading axis over ``mesh``."""
+    shard = sharding.leading_axis_sharding(mesh, x)
+    return jax.tree.map(lambda a, sh: jax.make_array_from_callback(a.shape, sh, lambda idx, a=a: np.asarray(a)[idx]),
+                        x, shard)
+
+
+def fetch(tree):
+    """Host (NumPy) copy of a sharded pytree; gathers the other processes' shards in a multi-process run."""
+    if jax.process_count() > 1:
+        from jax.experimental import multihost_utils
+
+        return multihost_utils.process_allgather(tree, tiled=True)
+    return jax.device_get(tree)
+
+
+def _prepare_dir(out_dir: Path, cfg: C.Config, write: bool = True) -> None:
     if (out_dir / "metrics.csv").exists() or (out_dir / "checkpoints").exists():
         raise RunError(f"{out_dir}: already holds a run; use --resume {out_dir} or another --out")
+    if not write:
+        return
     out_dir.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out_dir / "config.yaml", C.dump(cfg))
     atomic_write_json(out_dir / "versions.json", versions())
@@ -142,35 +189,45 @@ def compiler_options(cfg: C.Config) -> dict:
     return {"xla_cpu_use_fusion_emitters": mode == "enabled"}
 
 
-def compile_chunk(prog, state, seeds):
-    """AOT-compiles the vmapped chunk once; the compiled object cannot retrace or recompile."""
-    fn = jax.jit(jax.vmap(prog.chunk), donate_argnums=0)
+def compile_chunk(prog, state, seeds, mesh=None):
+    """AOT-compiles the vmapped chunk once; the compiled object cannot retrace or recompile. With a
+    ``mesh``, the seed axis of the state, the seeds and every output is split over its devices (seeds
+    are independent, so XLA partitions the program with no communication)."""
+    chunk = jax.vmap(prog.chunk)
+    if mesh is None or mesh.size == 1:
+        fn = jax.jit(chunk, donate_argnums=0)
+    else:
+        lead = sharding.leading_axis_sharding
+        out_sh = lead(mesh, jax.eval_shape(chunk, state, seeds))
+        fn = jax.jit(chunk, in_shardings=(lead(mesh, state), lead(mesh, seeds)), out_shardings=out_sh,
+                     donate_argnums=0)
     t0 = time.perf_counter()
     compiled = fn.lower(state, seeds).compile(compiler_options=compiler_options(prog.cfg))
     return compiled, time.perf_counter() - t0
 
 
 def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, plots: bool,
-          wall_offset: float = 0.0) -> dict:
+          wall_offset: float = 0.0, mesh=None) -> dict:
     cfg = prog.cfg
-    compiled, compile_s = compile_chunk(prog, state, seeds)
-    seeds_np = np.asarray(seeds)
-    rows = _read_rows(out_dir / "metrics.csv")
-    steps_at_start = int(np.sum(jax.device_get(state.env_steps + state.alice_env_steps)))
+    main = is_main_process()
+    compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
+    seeds_np = np.asarray(fetch(seeds))
+    rows = _read_rows(out_dir / "metrics.csv") if main else []
+    steps_at_start = int(np.sum(fetch(state.env_steps)) + np.sum(fetch(state.alice_env_steps)))
     t_start = time.perf_counter()
     steps_run = 0
-    bar = _Progress(progress, total=cfg.train.episodes, done=start_chunk * cfg.train.eval_every,
+    bar = _Progress(progress and main, total=cfg.train.episodes, done=start_chunk * cfg.train.eval_every,
                     label=cfg.name)
     last_eval = None
     ckpt_every = cfg.train.checkpoint_every
     for c in range(start_chunk, prog.num_chunks):
         state, out = compiled(state, seeds)
-        out = jax.device_get(out)
+        out = fetch(out)
         wall = wall_offset + time.perf_counter() - t_start
-        new_rows = chunk_rows(out, seeds_np, wall)
-        rows += new_rows
-        _write_rows(out_dir / "metrics.csv", rows)
-        _write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
+        if main:
+            rows += chunk_rows(out, seeds_np, wall)
+            _write_rows(out_dir / "metrics.csv", rows)
+            _write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
         last = c + 1 == prog.num_chunks
         if last or (ckpt_every and (c + 1) % ckpt_every == 0):
             checkpoint.save(out_dir, c + 1, state, {"chunk": c + 1, "config": C.to_dict(cfg), "wall_time": wall})
@@ -181,7 +238,10 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
         bar.update(cfg.train.eval_every, last_eval, rate)
     bar.close()
     run_s = time.perf_counter() - t_start
+    if not main:
+        return {"name": cfg.name, "run_dir": str(out_dir), "process_index": jax.process_index()}
     summary = _summary(cfg, out_dir, rows, compile_s, run_s, steps_run)
+    summary["devices"] = 1 if mesh is None else mesh.size
     atomic_write_json(out_dir / "summary.json", summary)
     if plots:
         summary["plots"] = _plots(out_dir)

@@ -1,0 +1,123 @@
+"""Seeds sharded over devices and processes give the single-device result.
+
+Each test runs in fresh Python processes because the CPU device count (``--devices``, i.e. XLA's
+``--xla_force_host_platform_device_count``) and ``jax.distributed`` must be set before jax starts.
+"""
+
+import csv
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from asp_jax import config as C
+from asp_jax.sharding import seed_devices
+
+TINY = {
+    "name": "shard",
+    "env": {"name": "pointmass", "dim": 1},
+    "curriculum": {"name": "asp", "alice_reward": "time"},
+    "ppo": {"hidden": 16, "max_steps": 8, "epochs": 2},
+    "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
+            "train_freq_unit": "episode", "expl_noise": 0.2},
+    "train": {"episodes": 16, "num_envs": 4, "eval_every": 8, "eval_goals": 5, "seeds": 2},
+}
+NUMERIC = ("eval_success", "train_success", "alice_ep_len", "td3_critic_loss", "td3_q", "ppo_loss")
+
+
+def _env(tmp_path: Path) -> dict:
+    env = dict(os.environ)
+    env["JAX_COMPILATION_CACHE_DIR"] = str(Path(__file__).parent.parent / ".jax_cache")
+    env.pop("XLA_FLAGS", None)
+    return env
+
+
+def _config(tmp_path: Path, **overrides) -> Path:
+    path = tmp_path / "tiny.yaml"
+    path.write_text(C.dump(C.from_dict(C.apply_overrides(TINY, overrides))))
+    return path
+
+
+def _train(args: list[str], env: dict, timeout: int = 300) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "asp_jax.cli", "train", *args, "--no-progress", "--no-plots"],
+                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait(procs: list[subprocess.Popen], timeout: int = 300) -> list[str]:
+    outs = []
+    try:
+        for p in procs:
+            out, err = p.communicate(timeout=timeout)
+            assert p.returncode == 0, f"exit {p.returncode}\n{out}\n{err}"
+            outs.append(out)
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+    return outs
+
+
+def _rows(run: Path) -> list[dict]:
+    with open(run / "metrics.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def _assert_same_metrics(a: Path, b: Path) -> None:
+    ra, rb = _rows(a), _rows(b)
+    assert [(r["seed"], r["episode"], r["env_steps"]) for r in ra] == \
+        [(r["seed"], r["episode"], r["env_steps"]) for r in rb]
+    for col in NUMERIC:
+        np.testing.assert_allclose([float(r[col]) for r in ra], [float(r[col]) for r in rb], rtol=1e-3, atol=1e-4,
+                                   err_msg=col)
+
+
+def test_seed_devices_divides_the_seeds():
+    assert seed_devices(5, 2) == 1 and seed_devices(6, 4) == 3 and seed_devices(2, 8) == 2
+    assert seed_devices(8, 8) == 8 and seed_devices(1, 4) == 1
+
+
+def test_two_devices_equal_one_and_resume_across_device_counts(tmp_path):
+    cfg, env = _config(tmp_path, **{"train.episodes": 24}), _env(tmp_path)
+    one, two = tmp_path / "one", tmp_path / "two"
+    _wait([_train([str(cfg), "--out", str(one), "--devices", "1"], env)])
+    _wait([_train([str(cfg), "--out", str(two), "--devices", "2"], env)])
+    assert json.loads((one / "summary.json").read_text())["devices"] == 1
+    assert json.loads((two / "summary.json").read_text())["devices"] == 2
+    _assert_same_metrics(one, two)
+    # interrupted after chunk 2 on 2 devices, resumed on 1: the same run
+    shutil.rmtree(two / "checkpoints" / "3")
+    _wait([_train(["--resume", str(two), "--devices", "1"], env)])
+    _assert_same_metrics(one, two)
+    assert json.loads((two / "summary.json").read_text())["devices"] == 1
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_two_processes_train_one_program(tmp_path):
+    cfg, env = _config(tmp_path), _env(tmp_path)
+    ref, multi = tmp_path / "ref", tmp_path / "multi"
+    _wait([_train([str(cfg), "--out", str(ref), "--devices", "2"], env)])
+    addr = f"127.0.0.1:{_free_port()}"
+    procs = [_train([str(cfg), "--out", str(multi), "--devices", "1", "--coordinator", addr,
+                     "--num-processes", "2", "--process-id", str(i)], env) for i in range(2)]
+    outs = _wait(procs)
+    assert "final_eval_success_mean" in outs[0] and "final_eval_success_mean" not in outs[1]
+    _assert_same_metrics(ref, multi)  # one metrics file, each (seed, episode) row once
+    assert json.loads((multi / "summary.json").read_text())["devices"] == 2
+    steps = sorted(int(p.name) for p in (multi / "checkpoints").iterdir() if p.name.isdigit())
+    assert steps == [1, 2]
+    # the checkpoint written by two processes loads in this (one-device) process
+    from asp_jax import policy
+
+    for seed in (0, 1):
+        pol = policy.load(multi, seed=seed)
+        assert np.all(np.isfinite(pol.act(np.zeros(1, np.float32), np.full(1, 0.5, np.float32))))

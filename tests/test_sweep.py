@@ -1,0 +1,89 @@
+"""Random search: sampling in Table 7.1's ranges, grouping by static shape, one vmapped program per group
+whose trial i equals a plain run of that trial's config, and the best config written out."""
+
+import csv
+
+import numpy as np
+import pytest
+import yaml
+
+from asp_jax import config as C
+from asp_jax import sweep, train
+from asp_jax.cli import main
+
+TINY = {
+    "name": "sw",
+    "env": {"name": "pointmass", "dim": 1},
+    "curriculum": {"name": "asp", "alice_reward": "time"},
+    "ppo": {"hidden": 16, "max_steps": 8, "epochs": 2},
+    "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
+            "train_freq_unit": "episode"},
+    "train": {"episodes": 16, "num_envs": 4, "eval_every": 8, "eval_goals": 5, "seeds": 5},
+}
+
+
+def tiny(**kw) -> C.Config:
+    return C.from_dict(C.apply_overrides(TINY, kw))
+
+
+def test_samples_lie_in_table_7_1_and_group_by_static_values():
+    cfg = tiny(**{"ppo.max_steps": 100, "td3.max_steps": 150})
+    space = sweep.space_for(cfg, "thesis")
+    trials = sweep.sample_trials(cfg, space, 40, rng_seed=1)
+    by = {p.field: p for p in space}
+    for t in trials:
+        assert 5e-5 <= t["td3.actor_lr"] <= 1e-3 and 0.1 <= t["td3.expl_noise"] <= 0.4
+        assert 1 <= t["td3.train_freq"] <= 100 and isinstance(t["td3.train_freq"], int)
+        assert 0.0 <= t["ppo.ent_coef"] <= 0.001
+        assert t["td3.batch_size"] in (32, 64, 128) and t["td3.hidden"] in (128, 256, 512)
+        assert t["ppo.max_steps"] in (100, 150, 200) and t["td3.max_steps"] in (150, 200)
+    lr = np.log([t["td3.actor_lr"] for t in trials])
+    assert lr.min() < np.log(1.5e-4) and lr.max() > np.log(5e-4)  # log-uniform over the range, not one value
+    groups = sweep.group_trials(space, trials)
+    assert sorted(i for g in groups for i in g) == list(range(40))
+    static = [f for f, p in by.items() if not p.traced]
+    for g in groups:
+        assert len({tuple(trials[i][f] for f in static) for i in g}) == 1
+    assert len(sweep.group_trials(sweep.space_for(cfg, "traced"), trials)) == 1
+    # Alice's ranges are only searched for ASP
+    assert "ppo.ent_coef" not in {p.field for p in sweep.space_for(tiny(**{"curriculum.name": "her"}), "thesis")}
+
+
+def test_sweep_trials_equal_single_runs_and_best_config(tmp_path, capsys):
+    cfg_path = tmp_path / "tiny.yaml"
+    cfg_path.write_text(C.dump(tiny()))
+    out = tmp_path / "sweep"
+    assert main(["sweep", str(cfg_path), "--trials", "3", "--space", "traced", "--out", str(out),
+                 "--no-progress"]) == 0
+    assert "best config" in capsys.readouterr().out
+    with open(out / "trials.csv") as f:
+        trials = list(csv.DictReader(f))
+    assert [int(t["trial"]) for t in trials] == [0, 1, 2] and {t["group"] for t in trials} == {"0"}
+    assert len({t["td3.actor_lr"] for t in trials}) == 3
+    group_rows = train._read_rows(out / "group_0" / "metrics.csv")
+    base = tiny()
+    for t in trials:
+        values = {k: float(t[k]) for k in ("td3.actor_lr", "td3.expl_noise", "ppo.ent_coef")}
+        values["td3.train_freq"] = int(t["td3.train_freq"])
+        single = base.replace(**values, **{"train.seeds": 1, "train.seed": int(t["seed"])})
+        train.run(single, tmp_path / f"single{t['trial']}", progress=False, plots=False)
+        mine = train._read_rows(tmp_path / f"single{t['trial']}" / "metrics.csv")
+        theirs = [r for r in group_rows if r["seed"] == int(t["seed"])]
+        assert [r["env_steps"] for r in mine] == [r["env_steps"] for r in theirs]
+        for col in ("td3_critic_loss", "td3_q", "ppo_loss", "alice_ep_len", "td3_updates"):
+            np.testing.assert_allclose([r[col] for r in mine], [r[col] for r in theirs], rtol=1e-3, atol=1e-4,
+                                       err_msg=col)
+    best = max(trials, key=lambda t: (float(t["rank_score"]), float(t["mean_eval_success"]), -int(t["trial"])))
+    text = (out / "best.yaml").read_text()
+    best_cfg = C.from_dict(yaml.safe_load(text))
+    assert best_cfg.train.seed == int(best["seed"]) and best_cfg.train.seeds == 5
+    assert best_cfg.td3.actor_lr == pytest.approx(float(best["td3.actor_lr"]))
+    with pytest.raises(train.RunError, match="cannot be resumed"):
+        train.resume(out / "group_0", progress=False)
+
+
+def test_sweep_rejects_bad_input(tmp_path, capsys):
+    cfg_path = tmp_path / "tiny.yaml"
+    cfg_path.write_text(C.dump(tiny()))
+    assert main(["sweep", str(cfg_path), "--trials", "0"]) == 2
+    assert "--trials 0" in capsys.readouterr().err
