@@ -171,7 +171,7 @@ def cmd_render(args) -> int:
 
 
 BENCHES = {"env": "bench_env.py", "learners": "validate_learners.py", "sb3": "bench_gym_vs_sb3.py",
-           "seeds": "bench_seeds.py"}
+           "seeds": "bench_seeds.py", "program": "bench_program.py"}
 
 
 def cmd_bench(args) -> int:
