@@ -91,10 +91,10 @@ def cmd_train(args) -> int:
     try:
         if cfg is None:
             summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
-                                   devices=per_process)
+                                   devices=per_process, split_episodes=args.split_episodes)
         else:
             summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots,
-                                devices=per_process)
+                                devices=per_process, split_episodes=args.split_episodes)
     except ValueError as e:
         if "devices" in str(e) or "seeds" in str(e):
             raise UserError(str(e)) from None
@@ -204,6 +204,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="split the seeds over N devices of this process (default: all jax sees; on CPU this "
                         "exposes N host devices, each running its share of the seeds on its own thread); "
                         "uses the largest divisor of the seed count <= N")
+    p.add_argument("--split-episodes", action="store_true",
+                   help="with fewer seeds than devices, also split each seed's parallel episodes over the devices "
+                        "left over (same results; slower on CPU so far, see bench/README.md)")
     g = p.add_argument_group("multi-process (jax.distributed; every process runs the same command)")
     g.add_argument("--coordinator", metavar="HOST:PORT", help="address of process 0")
     g.add_argument("--num-processes", type=int, metavar="N")

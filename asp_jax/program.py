@@ -75,6 +75,14 @@ class Program:
     env: Any
     bob_spec: Any
     alice_spec: Any  # None unless ASP
+    # NamedSharding of the B axis when each seed's parallel episodes are split over devices (set by the
+    # trainer when there are fewer seeds than devices; used under vmap(spmd_axis_name="seeds")), or None
+    batch_sharding: Any = None
+
+    def _split_batch(self, x):
+        if self.batch_sharding is None:
+            return x
+        return jax.tree.map(lambda a: jax.lax.with_sharding_constraint(a, self.batch_sharding), x)
 
     @classmethod
     def build(cls, cfg: Config) -> Program:
@@ -132,6 +140,8 @@ class Program:
         inits = self._initial_states(k_init)
         random_goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, B))
         reset_keys = jax.random.split(k_reset, B)
+        # the episodes' inputs carry the B-axis split (if any); XLA propagates it through the rollouts
+        inits, random_goals, reset_keys = self._split_batch((inits, random_goals, reset_keys))
         metrics: dict[str, jax.Array] = {}
 
         # ALICE PROPOSES GOALS (ASP only)

@@ -123,6 +123,16 @@ def seed_devices(seeds: int, devices: int) -> int:
 def seed_mesh(seeds: int, devices: int | None = None, axis: str = "seeds"):
     """A 1-D mesh for the seed axis over ``seed_devices(seeds, devices)`` of jax's devices (all processes'
     devices in a multi-process run; ``devices=None``: all of them)."""
+    return train_mesh(seeds, 1, devices, axis)
+
+
+def train_mesh(seeds: int, num_envs: int, devices: int | None = None, seed_axis: str = "seeds",
+               batch_axis: str = "batch", split_episodes: bool = False):
+    """The trainer's 2-D mesh ``(seeds, batch)``: the seed axis over ``seed_devices(seeds, devices)``
+    devices and, with ``split_episodes`` and devices left over (fewer seeds than devices), each seed's B
+    parallel episodes over the largest divisor of ``num_envs`` that fits in the rest (the batch axis has
+    size 1 otherwise). ``devices=None``: all of jax's devices (every process's, in a multi-process run,
+    where the mesh must use all of them)."""
     import jax
     import numpy as np
     from jax.sharding import Mesh
@@ -131,11 +141,12 @@ def seed_mesh(seeds: int, devices: int | None = None, axis: str = "seeds"):
     want = len(avail) if devices is None else devices
     if want > len(avail):
         raise ValueError(f"{want} devices asked for, jax sees {len(avail)} ({avail[0].platform})")
-    n = seed_devices(seeds, want)
-    if jax.process_count() > 1 and n != len(avail):
-        raise ValueError(f"{seeds} seeds cannot be split over all {len(avail)} devices of the "
-                         f"{jax.process_count()} processes; use a multiple of {len(avail)} seeds")
-    return Mesh(np.array(avail[:n]), (axis,))
+    n_s = seed_devices(seeds, want)
+    n_b = seed_devices(num_envs, want // n_s) if split_episodes else 1
+    if jax.process_count() > 1 and n_s * n_b != len(avail):
+        raise ValueError(f"{seeds} seeds x {num_envs} parallel episodes cannot be split over all {len(avail)} "
+                         f"devices of the {jax.process_count()} processes; use a multiple of {len(avail)} seeds")
+    return Mesh(np.array(avail[:n_s * n_b]).reshape(n_s, n_b), (seed_axis, batch_axis))
 
 
 def leading_axis_sharding(mesh, tree):
@@ -149,4 +160,4 @@ def leading_axis_sharding(mesh, tree):
 
 
 __all__ = ["DEVICE_FLAG", "batch_mesh", "host_device_flags", "leading_axis_sharding", "seed_devices", "seed_mesh",
-           "set_host_devices", "shard_batch"]
+           "set_host_devices", "shard_batch", "train_mesh"]

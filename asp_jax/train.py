@@ -73,7 +73,8 @@ def default_run_dir(cfg: C.Config) -> Path:
 
 
 def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots: bool = True,
-        devices: int | None = None, seeds: list[int] | None = None, init_hook=None) -> dict:
+        devices: int | None = None, seeds: list[int] | None = None, init_hook=None,
+        split_episodes: bool = False) -> dict:
     """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary.
 
     ``devices``: how many of jax's devices the seed axis is split over (None: all; see ``sharding.seed_mesh``);
@@ -88,10 +89,9 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
         return train_single.train_single(cfg, out_dir, cfg.train.seeds)
     out_dir = Path(out_dir or default_run_dir(cfg))
     _prepare_dir(out_dir, cfg, write=is_main_process())
-    from asp_jax.program import Program, bob_example
+    from asp_jax.program import bob_example
 
-    prog = Program.build(cfg)
-    mesh = sharding.seed_mesh(cfg.train.seeds, devices)
+    prog, mesh = build_sharded(cfg, devices, split_episodes)
     replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds // jax.process_count())
     if seeds is not None:
         if len(seeds) != cfg.train.seeds:
@@ -108,7 +108,8 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
     return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots, mesh=mesh)
 
 
-def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: int | None = None) -> dict:
+def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: int | None = None,
+           split_episodes: bool = False) -> dict:
     run_dir = Path(run_dir)
     cfg_path = run_dir / "config.yaml"
     if not cfg_path.is_file():
@@ -118,10 +119,7 @@ def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: in
         raise RunError(f"{run_dir}: a group of an 'asp-jax sweep' (per-trial hyperparameters) cannot be resumed")
     if cfg.curriculum.name == "none":
         raise RunError(f"{run_dir}: resuming single-task runs (curriculum none) is not supported")
-    from asp_jax.program import Program
-
-    prog = Program.build(cfg)
-    mesh = sharding.seed_mesh(cfg.train.seeds, devices)
+    prog, mesh = build_sharded(cfg, devices, split_episodes)
     seeds = place(seed_array(cfg), mesh)
     like = jax.eval_shape(jax.vmap(prog.init), seeds)
     like = jax.tree.map(lambda x, sh: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sh), like,
@@ -146,6 +144,25 @@ def is_main_process() -> bool:
     """Process 0 writes every file of a run (metrics, curriculum, summary, plots); in a multi-process
     run the others only compute their shards and take part in checkpoints."""
     return jax.process_index() == 0
+
+
+def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = False):
+    """The program and its mesh: seeds over devices and, with ``split_episodes``, each seed's B episodes
+    over the devices left over. The episode split gives the same results (tested) but XLA's partitioner
+    adds collectives inside the rollouts: 8x slower than one device for the UR3e on CPU (bench/README.md),
+    so it is off by default."""
+    import dataclasses
+
+    from jax.sharding import NamedSharding
+    from jax.sharding import PartitionSpec as P
+
+    from asp_jax.program import Program
+
+    prog = Program.build(cfg)
+    mesh = sharding.train_mesh(cfg.train.seeds, cfg.train.num_envs, devices, split_episodes=split_episodes)
+    if mesh.shape["batch"] > 1:
+        prog = dataclasses.replace(prog, batch_sharding=NamedSharding(mesh, P("batch")))
+    return prog, mesh
 
 
 def place(x, mesh):
@@ -193,7 +210,8 @@ def compile_chunk(prog, state, seeds, mesh=None):
     """AOT-compiles the vmapped chunk once; the compiled object cannot retrace or recompile. With a
     ``mesh``, the seed axis of the state, the seeds and every output is split over its devices (seeds
     are independent, so XLA partitions the program with no communication)."""
-    chunk = jax.vmap(prog.chunk)
+    split_batch = getattr(prog, "batch_sharding", None) is not None
+    chunk = jax.vmap(prog.chunk, spmd_axis_name="seeds" if split_batch else None)
     if mesh is None or mesh.size == 1:
         fn = jax.jit(chunk, donate_argnums=0)
     else:

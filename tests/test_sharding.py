@@ -96,6 +96,15 @@ def test_two_devices_equal_one_and_resume_across_device_counts(tmp_path):
     assert json.loads((two / "summary.json").read_text())["devices"] == 1
 
 
+def test_one_seed_with_its_episodes_split_over_two_devices_equals_one_device(tmp_path):
+    cfg, env = _config(tmp_path, **{"train.seeds": 1}), _env(tmp_path)
+    one, split = tmp_path / "one", tmp_path / "split"
+    _wait([_train([str(cfg), "--out", str(one), "--devices", "1"], env),
+           _train([str(cfg), "--out", str(split), "--devices", "2", "--split-episodes"], env)])
+    assert json.loads((split / "summary.json").read_text())["devices"] == 2
+    _assert_same_metrics(one, split)
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
