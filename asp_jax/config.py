@@ -77,8 +77,9 @@ class EnvConfig:
     )
     success_radius: float = _f(0.05, doc="goal reached within this distance", lo=0.0, lo_open=True)
     physics: str = _f(
-        "mjx", choices=("mjx", "fast"),
-        doc="ur3e: mjx = every physics step by MJX; fast = 9 of 10 substeps by an equivalent chain solver (2-3x)",
+        "fast", choices=("mjx", "fast"),
+        doc="ur3e: fast = 9 of 10 substeps by a chain solver equal to MJX's step to float32 (2-3x faster on CPU); "
+            "mjx = every physics step by MJX",
     )
 
 

@@ -101,10 +101,7 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
         seeds = place(jnp.asarray(seeds, jnp.int32), mesh)
     else:
         seeds = place(seed_array(cfg), mesh)
-    init = jax.vmap(prog.init)
-    if init_hook is not None:
-        init = lambda s, f=init: init_hook(f(s), prog)
-    state = jax.jit(init, out_shardings=sharding.leading_axis_sharding(mesh, jax.eval_shape(init, seeds)))(seeds)
+    state = init_state(prog, mesh, seeds, init_hook)
     return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots, mesh=mesh)
 
 
@@ -163,6 +160,15 @@ def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = Fal
     if mesh.shape["batch"] > 1:
         prog = dataclasses.replace(prog, batch_sharding=NamedSharding(mesh, P("batch")))
     return prog, mesh
+
+
+def init_state(prog, mesh, seeds, init_hook=None):
+    """The vmapped initial state of ``seeds`` (placed with ``place``), born split over ``mesh``;
+    ``init_hook(state, prog) -> state`` runs inside the same compiled function."""
+    init = jax.vmap(prog.init)
+    if init_hook is not None:
+        init = lambda s, f=init: init_hook(f(s), prog)
+    return jax.jit(init, out_shardings=sharding.leading_axis_sharding(mesh, jax.eval_shape(init, seeds)))(seeds)
 
 
 def place(x, mesh):
