@@ -11,7 +11,8 @@ Output directory::
 
     trials.csv     one row per trial: trial, seed, group, sampled values, final / best / mean eval success
     best.yaml      CONFIG with the best trial's values (and its seed), ready for ``asp-jax train``
-    group_<k>/     the trainer's run directory of group k (metrics.csv: column ``seed`` = trial seed)
+    group_<k>/     the trainer's run directory of group k (metrics.csv: column ``seed`` = trial seed;
+                   trials.json: each trial's values, since config.yaml holds only the shared ones)
     sweep.json     the search space, the trials and the ranking
 
 Ranking: mean evaluation success over the last ``rank_last`` evaluations (default 3), ties broken by the
@@ -131,6 +132,8 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
     if cfg.curriculum.name == "none":
         raise UserError("sweep needs a curriculum run (random, asp or her), not curriculum none")
     space = space_for(cfg, space_name)
+    if any(p.field == "td3.train_freq" for p in space):
+        cfg = cfg.replace(**{"td3.train_freq_unit": "episode"})  # Table 7.1: [1-100] updates per episode
     values = sample_trials(cfg, space, trials, rng_seed)
     groups = group_trials(space, values)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -144,6 +147,8 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
             print(f"sweep: group {g + 1}/{len(groups)}: trials {idx} ({', '.join(f'{f}={first[f]}' for f in static)})")
         train.run(gcfg, out_dir / f"group_{g}", progress=progress, plots=False,
                   seeds=seeds, init_hook=lambda st, prog, idx=idx: _set_traced(st, prog, [values[i] for i in idx]))
+        atomic_write_json(out_dir / f"group_{g}" / "trials.json",
+                          [{"trial": i, "seed": cfg.train.seed + i, **values[i]} for i in idx])
         rows = train._read_rows(out_dir / f"group_{g}" / "metrics.csv")
         for i in idx:
             ev = [r["eval_success"] for r in rows if r["seed"] == cfg.train.seed + i]
