@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import math
 import re
+import textwrap
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -346,8 +347,8 @@ def curriculum_figure(run: Run, out: Path, *, seed_index: int = 0, frame_episode
     ncol = math.ceil(len(shown) / nblock)  # balanced rows: 5 frames are 3 + 2, not 4 + 1
     # equal-aspect panels: each row's height follows its view's vertical span, so nothing is squashed
     ratios = [float(np.clip(span[b] / span[a], 0.3, 3.0)) for a, b, _ in views] * nblock
-    fig = Figure(figsize=(3.2 * ncol + 0.4, 3.2 * sum(ratios) + 0.6 * len(ratios) + 1.4),
-                 layout="constrained")
+    width = max(3.2 * ncol + 0.4, 7.0)  # wide enough for the title and the legend with one frame
+    fig = Figure(figsize=(width, 3.2 * sum(ratios) + 0.6 * len(ratios) + 1.4), layout="constrained")
     axes = fig.subplots(len(ratios), ncol, squeeze=False, gridspec_kw={"height_ratios": ratios})
     for ax in axes.flat:
         ax.set_visible(False)
@@ -375,6 +376,7 @@ def curriculum_figure(run: Run, out: Path, *, seed_index: int = 0, frame_episode
                 ax.set_title(vname, fontsize=8)
     legend.append(Line2D([], [], color="k", marker="+", ls="", label="origin"))
     fig.legend(handles=legend, loc="outside lower center", ncol=3, fontsize=9)
+    head = "\n".join(textwrap.wrap(head, width=int(width * 11)))
     fig.suptitle(head + f"\nframes of {frame_episodes} episodes: {len(shown)} of {len(present)} shown",
                  fontsize=10.5)
     fig.savefig(out, dpi=DPI)
