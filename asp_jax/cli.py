@@ -28,6 +28,21 @@ def _load_config(args):
 AUTO_HOST_DEVICES = 8
 
 
+def _auto_host_devices(n: int) -> None:
+    """One CPU device per seed (or sweep trial), at most ``AUTO_HOST_DEVICES``, unless ``XLA_FLAGS`` sets a
+    device count itself or jax is already running (e.g. called from Python after other work)."""
+    import os
+
+    from asp_jax import sharding
+
+    if sharding.DEVICE_FLAG in os.environ.get("XLA_FLAGS", ""):
+        return
+    try:
+        sharding.set_host_devices(max(1, min(n, AUTO_HOST_DEVICES)))
+    except RuntimeError:
+        pass  # keep the devices jax already has
+
+
 def _start_devices(args, seeds: int) -> None:
     """``--devices`` and ``--coordinator``: both must take effect before jax creates its backends.
 
@@ -35,17 +50,11 @@ def _start_devices(args, seeds: int) -> None:
     ``AUTO_HOST_DEVICES``): on CPU each device runs its seeds on its own thread, which measured 1.6x
     faster than one device for 4-5 seeds on 2 cores (bench/README.md); on GPUs the flag has no effect
     and the seeds go over the GPUs. ``XLA_FLAGS`` with a device count of its own wins."""
-    import os
-
     from asp_jax import sharding
 
     multi = (args.coordinator, args.num_processes, args.process_id)
-    if args.devices is None and all(v is None for v in multi) and sharding.DEVICE_FLAG not in \
-            os.environ.get("XLA_FLAGS", ""):
-        try:
-            sharding.set_host_devices(max(1, min(seeds, AUTO_HOST_DEVICES)))
-        except RuntimeError:
-            pass  # jax already running (e.g. called from Python after other work): keep its devices
+    if args.devices is None and all(v is None for v in multi):
+        _auto_host_devices(seeds)
     if args.devices is not None:
         if args.devices < 1:
             raise UserError(f"--devices {args.devices}: must be >= 1")
@@ -88,17 +97,12 @@ def cmd_train(args) -> int:
     per_process = None if args.devices is None else args.devices
     if args.num_processes is not None and per_process is not None:
         per_process *= args.num_processes  # --devices counts this process's devices
-    try:
-        if cfg is None:
-            summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
-                                   devices=per_process, split_episodes=args.split_episodes)
-        else:
-            summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots,
-                                devices=per_process, split_episodes=args.split_episodes)
-    except ValueError as e:
-        if "devices" in str(e) or "seeds" in str(e):
-            raise UserError(str(e)) from None
-        raise
+    if cfg is None:
+        summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
+                               devices=per_process, split_episodes=args.split_episodes)
+    else:
+        summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots,
+                            devices=per_process, split_episodes=args.split_episodes)
     if train.is_main_process():
         train.print_summary(summary)
     return 0
@@ -110,16 +114,11 @@ def cmd_sweep(args) -> int:
     if args.trials < 1:
         raise UserError(f"--trials {args.trials}: must be >= 1")
     cfg = _load_config(args)
-    from asp_jax import sharding
-
-    try:  # one CPU device per trial of a group, as for seeds in 'train' (no effect on GPUs)
-        sharding.set_host_devices(max(1, min(args.trials, AUTO_HOST_DEVICES)))
-    except RuntimeError:
-        pass
+    _auto_host_devices(args.trials)  # one CPU device per trial of a group, as for seeds in 'train'
     out = args.out or Path("runs") / f"sweep-{cfg.name}"
     summary = sweep.run(cfg, out, trials=args.trials, space_name=args.space, rng_seed=args.sample_seed,
                         rank_last=args.rank_last, progress=not args.no_progress)
-    sweep.print_ranking(summary, out)
+    sweep.print_ranking(summary)
     return 0
 
 

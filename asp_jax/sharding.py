@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import re
 
+from asp_jax.errors import UserError
+
 DEVICE_FLAG = "--xla_force_host_platform_device_count"
 
 
@@ -96,6 +98,10 @@ def shard_batch(fn, mesh, args: tuple, in_axes=0, out_axes=0, **jit_kwargs):
     return jax.jit(fn, in_shardings=in_sh, out_shardings=out_sh, **jit_kwargs), placed
 
 
+class MeshError(UserError, ValueError):
+    """The seeds (and episodes) cannot be laid out on the devices asked for: one line for the user."""
+
+
 def set_host_devices(n: int) -> None:
     """Asks XLA for ``n`` CPU devices in this process (``XLA_FLAGS``). Only works before jax creates its
     CPU backend; raises ``RuntimeError`` if that already happened with another count."""
@@ -109,7 +115,7 @@ def set_host_devices(n: int) -> None:
         have = len(jax.devices("cpu"))
         if have != n:
             raise RuntimeError(f"jax already started with {have} CPU device(s); {n} must be asked for before "
-                               "the first computation (set ASP_JAX_HOST_DEVICES or XLA_FLAGS)")
+                               "the first computation (asp-jax train --devices N, or XLA_FLAGS)")
         return
     os.environ["XLA_FLAGS"] = host_device_flags(n, os.environ.get("XLA_FLAGS", ""))
 
@@ -118,12 +124,6 @@ def seed_devices(seeds: int, devices: int) -> int:
     """How many devices the seed axis is split over: the largest divisor of ``seeds`` not above
     ``devices`` (every device then holds the same number of whole seeds)."""
     return max(k for k in range(1, max(1, min(seeds, devices)) + 1) if seeds % k == 0)
-
-
-def seed_mesh(seeds: int, devices: int | None = None, axis: str = "seeds"):
-    """A 1-D mesh for the seed axis over ``seed_devices(seeds, devices)`` of jax's devices (all processes'
-    devices in a multi-process run; ``devices=None``: all of them)."""
-    return train_mesh(seeds, 1, devices, axis)
 
 
 def train_mesh(seeds: int, num_envs: int, devices: int | None = None, seed_axis: str = "seeds",
@@ -140,11 +140,11 @@ def train_mesh(seeds: int, num_envs: int, devices: int | None = None, seed_axis:
     avail = jax.devices()
     want = len(avail) if devices is None else devices
     if want > len(avail):
-        raise ValueError(f"{want} devices asked for, jax sees {len(avail)} ({avail[0].platform})")
+        raise MeshError(f"{want} devices asked for, jax sees {len(avail)} ({avail[0].platform})")
     n_s = seed_devices(seeds, want)
     n_b = seed_devices(num_envs, want // n_s) if split_episodes else 1
     if jax.process_count() > 1 and n_s * n_b != len(avail):
-        raise ValueError(f"{seeds} seeds x {num_envs} parallel episodes cannot be split over all {len(avail)} "
+        raise MeshError(f"{seeds} seeds x {num_envs} parallel episodes cannot be split over all {len(avail)} "
                          f"devices of the {jax.process_count()} processes; use a multiple of {len(avail)} seeds")
     return Mesh(np.array(avail[:n_s * n_b]).reshape(n_s, n_b), (seed_axis, batch_axis))
 
@@ -159,5 +159,5 @@ def leading_axis_sharding(mesh, tree):
     return jax.tree.map(lambda _: spec, tree)
 
 
-__all__ = ["DEVICE_FLAG", "batch_mesh", "host_device_flags", "leading_axis_sharding", "seed_devices", "seed_mesh",
+__all__ = ["DEVICE_FLAG", "MeshError", "batch_mesh", "host_device_flags", "leading_axis_sharding", "seed_devices",
            "set_host_devices", "shard_batch", "train_mesh"]

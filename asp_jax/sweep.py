@@ -170,19 +170,19 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
               f"eval success {best['rank_score']:.3f} (mean of the last {rank_last} evaluations)\n")
     atomic_write_text(out_dir / "best.yaml", header + C.dump(best_cfg))
     summary = {"config": cfg.name, "trials": trials, "space": [p.describe() for p in space], "groups": groups,
-               "ranking": [r["trial"] for r in ranked], "best": best, "best_config": str(out_dir / "best.yaml")}
+               "results": results, "ranking": [r["trial"] for r in ranked], "best": best,
+               "best_config": str(out_dir / "best.yaml"), "columns": fields}
     atomic_write_json(out_dir / "sweep.json", summary)
     return summary
 
 
-def print_ranking(summary: dict, out_dir: Path, top: int = 10) -> None:
+def print_ranking(summary: dict, top: int = 10) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    rows = list(csv.DictReader(io.StringIO((Path(out_dir) / "trials.csv").read_text())))
-    by_trial = {int(r["trial"]): r for r in rows}
+    by_trial = {r["trial"]: r for r in summary["results"]}
     t = Table(title=f"sweep of {summary['config']}: {summary['trials']} trials in {len(summary['groups'])} programs")
-    cols = list(rows[0])
+    cols = summary["columns"]
     for c in cols:
         t.add_column(c.replace("td3.", "").replace("ppo.", "alice_"))
     for i in summary["ranking"][:top]:

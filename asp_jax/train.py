@@ -77,7 +77,7 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
         split_episodes: bool = False) -> dict:
     """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary.
 
-    ``devices``: how many of jax's devices the seed axis is split over (None: all; see ``sharding.seed_mesh``);
+    ``devices``: how many of jax's devices the seed axis is split over (None: all; see ``sharding.train_mesh``);
     the result does not depend on it (tested). ``seeds`` and ``init_hook(state, prog) -> state`` are for
     ``asp_jax.sweep`` (explicit seeds, per-seed hyperparameters written after init); such a run is marked
     in ``sweep_group.json`` and cannot be resumed."""
@@ -173,9 +173,9 @@ def init_state(prog, mesh, seeds, init_hook=None):
 
 def place(x, mesh):
     """``x`` (host values, identical in every process) split on its leading axis over ``mesh``."""
-    shard = sharding.leading_axis_sharding(mesh, x)
-    return jax.tree.map(lambda a, sh: jax.make_array_from_callback(a.shape, sh, lambda idx, a=a: np.asarray(a)[idx]),
-                        x, shard)
+    host = jax.tree.map(np.asarray, x)
+    shard = sharding.leading_axis_sharding(mesh, host)
+    return jax.tree.map(lambda a, sh: jax.make_array_from_callback(a.shape, sh, lambda idx, a=a: a[idx]), host, shard)
 
 
 def fetch(tree):
@@ -216,7 +216,7 @@ def compile_chunk(prog, state, seeds, mesh=None):
     """AOT-compiles the vmapped chunk once; the compiled object cannot retrace or recompile. With a
     ``mesh``, the seed axis of the state, the seeds and every output is split over its devices (seeds
     are independent, so XLA partitions the program with no communication)."""
-    split_batch = getattr(prog, "batch_sharding", None) is not None
+    split_batch = prog.batch_sharding is not None
     chunk = jax.vmap(prog.chunk, spmd_axis_name="seeds" if split_batch else None)
     if mesh is None or mesh.size == 1:
         fn = jax.jit(chunk, donate_argnums=0)
@@ -237,7 +237,7 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
     compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
     seeds_np = np.asarray(fetch(seeds))
     rows = _read_rows(out_dir / "metrics.csv") if main else []
-    steps_at_start = int(np.sum(fetch(state.env_steps)) + np.sum(fetch(state.alice_env_steps)))
+    steps_at_start = int(sum(np.sum(x) for x in fetch((state.env_steps, state.alice_env_steps))))
     t_start = time.perf_counter()
     steps_run = 0
     bar = _Progress(progress and main, total=cfg.train.episodes, done=start_chunk * cfg.train.eval_every,

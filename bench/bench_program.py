@@ -26,15 +26,12 @@ DEFAULTS = ["td3.train_freq=5", "td3.train_freq_unit=episode", "train.eval_goals
 
 def measure(cfg, repeats: int, devices: int) -> dict:
     import jax
-    import jax.numpy as jnp
     import numpy as np
 
-    from asp_jax import sharding, train
-    from asp_jax.program import Program
+    from asp_jax import train
 
-    prog = Program.build(cfg)
-    mesh = sharding.seed_mesh(cfg.train.seeds, devices)
-    seeds = train.place(jnp.arange(cfg.train.seeds, dtype=jnp.int32), mesh)
+    prog, mesh = train.build_sharded(cfg, devices)
+    seeds = train.place(train.seed_array(cfg), mesh)
     state = train.init_state(prog, mesh, seeds)
     compiled, compile_s = train.compile_chunk(prog, state, seeds, mesh)
     state, out = compiled(state, seeds)

@@ -20,17 +20,14 @@ DEFAULTS = ["curriculum.name=random", "train.num_envs=10", "train.eval_every=50"
 
 def time_chunk(cfg, repeats: int, devices: int = 1) -> dict:
     import jax
-    import jax.numpy as jnp
     import numpy as np
 
-    from asp_jax import sharding, train
-    from asp_jax.program import Program
+    from asp_jax import train
 
-    prog = Program.build(cfg)
-    mesh = sharding.seed_mesh(cfg.train.seeds, devices)
-    seeds = train.place(jnp.arange(cfg.train.seeds, dtype=jnp.int32), mesh)
+    prog, mesh = train.build_sharded(cfg, devices)
+    seeds = train.place(train.seed_array(cfg), mesh)
     state = train.init_state(prog, mesh, seeds)
-    compiled, compile_s = train.compile_chunk(prog, state, seeds, mesh if mesh.size > 1 else None)
+    compiled, compile_s = train.compile_chunk(prog, state, seeds, mesh)
     state, out = compiled(state, seeds)
     jax.block_until_ready(out)
     t0 = time.perf_counter()

@@ -17,16 +17,9 @@ import numpy as np
 
 from asp_jax import config as C
 from asp_jax.sharding import seed_devices
+from tests._tiny import TINY_ASP
 
-TINY = {
-    "name": "shard",
-    "env": {"name": "pointmass", "dim": 1},
-    "curriculum": {"name": "asp", "alice_reward": "time"},
-    "ppo": {"hidden": 16, "max_steps": 8, "epochs": 2},
-    "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
-            "train_freq_unit": "episode", "expl_noise": 0.2},
-    "train": {"episodes": 16, "num_envs": 4, "eval_every": 8, "eval_goals": 5, "seeds": 2},
-}
+TINY = C.apply_overrides(TINY_ASP, {"name": "shard"})
 NUMERIC = ("eval_success", "train_success", "alice_ep_len", "td3_critic_loss", "td3_q", "ppo_loss")
 
 

@@ -10,16 +10,10 @@ import yaml
 from asp_jax import config as C
 from asp_jax import sweep, train
 from asp_jax.cli import main
+from tests._tiny import TINY_ASP
 
-TINY = {
-    "name": "sw",
-    "env": {"name": "pointmass", "dim": 1},
-    "curriculum": {"name": "asp", "alice_reward": "time"},
-    "ppo": {"hidden": 16, "max_steps": 8, "epochs": 2},
-    "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
-            "train_freq_unit": "episode"},
-    "train": {"episodes": 16, "num_envs": 4, "eval_every": 8, "eval_goals": 5, "seeds": 5},
-}
+# expl_noise is searched (traced space), so the shared base's value is overwritten in every trial
+TINY = C.apply_overrides(TINY_ASP, {"name": "sw", "train.seeds": 5})
 
 
 def tiny(**kw) -> C.Config:

@@ -11,14 +11,7 @@ import pytest
 from asp_jax import config as C
 from asp_jax import train
 from asp_jax.program import Program
-
-TINY = {
-    "env": {"name": "pointmass", "dim": 1},
-    "ppo": {"hidden": 16, "max_steps": 8, "epochs": 2},
-    "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
-            "train_freq_unit": "episode", "expl_noise": 0.2},
-    "train": {"episodes": 16, "num_envs": 4, "eval_every": 8, "eval_goals": 5, "seeds": 2},
-}
+from tests._tiny import TINY
 
 
 def tiny(**overrides) -> C.Config:
