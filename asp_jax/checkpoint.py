@@ -37,8 +37,10 @@ def latest_step(run_dir: Path) -> int | None:
         return mngr.latest_step()
 
 
-def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: int | None = None):
-    """Restores (state, meta) of ``step`` (default: latest) into the structure of ``like``."""
+def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: int | None = None,
+            ignore: tuple[str, ...] = ()):
+    """Restores (state, meta) of ``step`` (default: latest) into the structure of ``like``. ``ignore``
+    names dotted config fields (e.g. ``train.episodes``) that may differ from ``expect_config``."""
     run_dir = Path(run_dir)
     step = latest_step(run_dir) if step is None else step
     if step is None:
@@ -46,8 +48,9 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
     abstract = jax.tree.map(_abstract, like)
     with _manager(run_dir, create=False) as mngr:
         meta = mngr.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
-        if expect_config is not None and meta.get("config") != expect_config:
-            diff = _first_difference(meta.get("config") or {}, expect_config)
+        saved = _without(meta.get("config") or {}, ignore)
+        if expect_config is not None and saved != _without(expect_config, ignore):
+            diff = _first_difference(saved, _without(expect_config, ignore))
             raise CheckpointMismatch(
                 f"{run_dir}: checkpoint {step} was written with a different config ({diff}); refusing to resume"
             )
@@ -67,6 +70,17 @@ def _abstract(x):
     if sh is None:
         sh = jax.sharding.SingleDeviceSharding(jax.devices()[0])
     return jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sh)
+
+
+def _without(cfg: dict, fields: tuple[str, ...]) -> dict:
+    """A copy of a nested config dict without the dotted ``fields``."""
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in cfg.items()}
+    for f in fields:
+        section, _, key = f.rpartition(".")
+        d = out.get(section) if section else out
+        if isinstance(d, dict):
+            d.pop(key, None)
+    return out
 
 
 def _first_difference(a: dict, b: dict, prefix: str = "") -> str:

@@ -86,9 +86,14 @@ def _saved_seeds(run_dir: Path) -> int:
 def cmd_train(args) -> int:
     if args.resume is not None:
         if args.config is not None or args.overrides or args.seeds is not None:
-            raise UserError("--resume DIR continues a run with its saved config; give no CONFIG, --set or --seeds")
+            raise UserError("--resume DIR continues a run with its saved config; give no CONFIG, --set or --seeds "
+                            "(--episodes M extends it)")
+        if args.episodes is not None and args.episodes < 1:
+            raise UserError(f"--episodes {args.episodes}: must be >= 1")
     elif args.config is None:
         raise UserError("train needs a CONFIG (or --resume DIR)")
+    elif args.episodes is not None:
+        raise UserError("--episodes extends a run given with --resume DIR; for a new run use --set train.episodes=M")
     cfg = None if args.resume is not None else _load_config(args)  # validate before starting anything
     seeds = cfg.train.seeds if cfg is not None else _saved_seeds(args.resume)
     _start_devices(args, seeds)
@@ -99,7 +104,7 @@ def cmd_train(args) -> int:
         per_process *= args.num_processes  # --devices counts this process's devices
     if cfg is None:
         summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
-                               devices=per_process, split_episodes=args.split_episodes)
+                               devices=per_process, split_episodes=args.split_episodes, episodes=args.episodes)
     else:
         summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots,
                             devices=per_process, split_episodes=args.split_episodes)
@@ -197,6 +202,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seeds", type=int, help="number of seeds (overrides train.seeds)")
     p.add_argument("--out", type=Path, help="run directory (default runs/<name>-<timestamp>)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR from its last checkpoint")
+    p.add_argument("--episodes", type=int, metavar="M",
+                   help="with --resume: train until M episodes per seed (extends a finished or interrupted run; "
+                        "equals a run started with M episodes)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (log lines instead)")
     p.add_argument("--no-plots", action="store_true", help="do not write plots at the end")
     p.add_argument("--devices", type=int, metavar="N",

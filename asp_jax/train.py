@@ -13,7 +13,8 @@ Run directory (``asp-jax train CONFIG --out DIR``)::
     plots/                 figures (``asp-jax plot``)
 
 Resume: ``resume(DIR)`` restores the latest checkpoint, drops the metric rows and curriculum files
-written after it, and continues; the result equals an uninterrupted run (tested).
+written after it, and continues; the result equals an uninterrupted run (tested). ``resume(DIR,
+episodes=M)`` (``asp-jax train --resume DIR --episodes M``) extends a run to M episodes per seed.
 """
 
 from __future__ import annotations
@@ -106,12 +107,18 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
 
 
 def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: int | None = None,
-           split_episodes: bool = False) -> dict:
+           split_episodes: bool = False, episodes: int | None = None) -> dict:
+    """Continues the run in ``run_dir`` from its latest checkpoint. ``episodes`` (per seed) extends (or
+    shortens, down to what the checkpoint holds) the run; nothing else of the saved config can change.
+    The program does not depend on the episode total beyond the number of chunks, so a run extended
+    from N to M episodes equals a run of M episodes (tested)."""
     run_dir = Path(run_dir)
     cfg_path = run_dir / "config.yaml"
     if not cfg_path.is_file():
         raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
     cfg = C.load(cfg_path)
+    if episodes is not None:
+        cfg = C.from_dict(C.apply_overrides(C.to_dict(cfg), {"train.episodes": episodes}), f"{cfg_path} + --episodes")
     if (run_dir / "sweep_group.json").exists():
         raise RunError(f"{run_dir}: a group of an 'asp-jax sweep' (per-trial hyperparameters) cannot be resumed")
     if cfg.curriculum.name == "none":
@@ -122,13 +129,19 @@ def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: in
     like = jax.tree.map(lambda x, sh: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sh), like,
                         sharding.leading_axis_sharding(mesh, like))
     try:
-        state, meta = checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg))
+        state, meta = checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg),
+                                         ignore=("train.episodes",) if episodes is not None else ())
     except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
         raise RunError(str(e)) from None
     chunk = int(meta["chunk"])
     episodes_done = chunk * cfg.train.eval_every
+    if chunk > prog.num_chunks:
+        raise RunError(f"{run_dir}: --episodes {cfg.train.episodes} is fewer than the {episodes_done} episodes "
+                       f"per seed its checkpoint {chunk} already holds")
     if is_main_process():
         _truncate_outputs(run_dir, episodes_done)
+        if episodes is not None:
+            atomic_write_text(cfg_path, C.dump(cfg))
     return _loop(prog, state, seeds, run_dir, start_chunk=chunk, progress=progress, plots=plots,
                  wall_offset=float(meta.get("wall_time", 0.0)), mesh=mesh)
 

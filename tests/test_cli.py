@@ -97,3 +97,7 @@ def test_policy_load_acts_outside_jax(run_dir):
 def test_resume_refuses_overrides(run_dir, capsys):
     assert cli.main(["train", "--resume", str(run_dir), "--set", "td3.actor_lr=1"]) == 2
     assert "give no CONFIG" in capsys.readouterr().err
+    assert cli.main(["train", str(run_dir / "config.yaml"), "--episodes", "32"]) == 2
+    assert "--episodes extends a run given with --resume" in capsys.readouterr().err
+    assert cli.main(["train", "--resume", str(run_dir), "--episodes", "0"]) == 2
+    assert "must be >= 1" in capsys.readouterr().err

@@ -132,11 +132,23 @@ def test_resume_continues_exactly_and_refuses_changed_config(tmp_path, monkeypat
         for k in a.files:
             np.testing.assert_array_equal(a[k], b[k])
 
+    # A finished 8-episode run extended to 24 episodes equals the 24-episode run; it cannot be cut below
+    # what its checkpoint holds, and --episodes changes nothing else.
+    short = C.from_dict(C.apply_overrides(C.to_dict(cfg), {"train.episodes": 8}))
+    train.run(short, tmp_path / "ext", progress=False, plots=False)
+    train.resume(tmp_path / "ext", progress=False, plots=False, episodes=24)
+    assert _strip_wall(read_metrics(tmp_path / "ext")) == _strip_wall(read_metrics(tmp_path / "full"))
+    assert C.load(tmp_path / "ext" / "config.yaml") == cfg
+    with pytest.raises(train.RunError, match="fewer than the 24 episodes"):
+        train.resume(tmp_path / "ext", progress=False, plots=False, episodes=16)
+
     # A run directory whose config was edited after the checkpoint is refused.
     cfg_file = tmp_path / "full" / "config.yaml"
     cfg_file.write_text(cfg_file.read_text().replace("actor_lr: 0.0001", "actor_lr: 0.0002"))
     with pytest.raises(train.RunError, match="different config .*td3.actor_lr"):
         train.resume(tmp_path / "full", progress=False, plots=False)
+    with pytest.raises(train.RunError, match="different config .*td3.actor_lr"):
+        train.resume(tmp_path / "full", progress=False, plots=False, episodes=32)
 
 
 def test_existing_run_dir_is_not_overwritten(tmp_path):
