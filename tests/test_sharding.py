@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from asp_jax import config as C
 from asp_jax.sharding import seed_devices
@@ -74,19 +75,29 @@ def test_seed_devices_divides_the_seeds():
     assert seed_devices(8, 8) == 8 and seed_devices(1, 4) == 1
 
 
-def test_two_devices_equal_one_and_resume_across_device_counts(tmp_path):
-    cfg, env = _config(tmp_path, **{"train.episodes": 24}), _env(tmp_path)
-    one, two = tmp_path / "one", tmp_path / "two"
-    _wait([_train([str(cfg), "--out", str(one), "--devices", "1"], env)])
-    _wait([_train([str(cfg), "--out", str(two), "--devices", "2"], env)])
+@pytest.fixture(scope="module")
+def one_and_two(tmp_path_factory):
+    """The tiny ASP run (2 seeds, 3 chunks) on one device and on two, trained side by side."""
+    tmp = tmp_path_factory.mktemp("shard")
+    cfg, env = _config(tmp, **{"train.episodes": 24}), _env(tmp)
+    one, two = tmp / "one", tmp / "two"
+    _wait([_train([str(cfg), "--out", str(one), "--devices", "1"], env),
+           _train([str(cfg), "--out", str(two), "--devices", "2"], env)])
+    return cfg, env, one, two
+
+
+def test_two_devices_equal_one_and_resume_across_device_counts(one_and_two):
+    cfg, env, one, two = one_and_two
     assert json.loads((one / "summary.json").read_text())["devices"] == 1
     assert json.loads((two / "summary.json").read_text())["devices"] == 2
     _assert_same_metrics(one, two)
     # interrupted after chunk 2 on 2 devices, resumed on 1: the same run
-    shutil.rmtree(two / "checkpoints" / "3")
-    _wait([_train(["--resume", str(two), "--devices", "1"], env)])
-    _assert_same_metrics(one, two)
-    assert json.loads((two / "summary.json").read_text())["devices"] == 1
+    resumed = two.parent / "two_resumed"
+    shutil.copytree(two, resumed)
+    shutil.rmtree(resumed / "checkpoints" / "3")
+    _wait([_train(["--resume", str(resumed), "--devices", "1"], env)])
+    _assert_same_metrics(one, resumed)
+    assert json.loads((resumed / "summary.json").read_text())["devices"] == 1
 
 
 def test_one_seed_with_its_episodes_split_over_two_devices_equals_one_device(tmp_path):
@@ -104,10 +115,9 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_two_processes_train_one_program(tmp_path):
-    cfg, env = _config(tmp_path), _env(tmp_path)
-    ref, multi = tmp_path / "ref", tmp_path / "multi"
-    _wait([_train([str(cfg), "--out", str(ref), "--devices", "2"], env)])
+def test_two_processes_train_one_program(one_and_two, tmp_path):
+    cfg, env, ref, _ = one_and_two
+    multi = tmp_path / "multi"
     addr = f"127.0.0.1:{_free_port()}"
     procs = [_train([str(cfg), "--out", str(multi), "--devices", "1", "--coordinator", addr,
                      "--num-processes", "2", "--process-id", str(i)], env) for i in range(2)]
@@ -116,7 +126,7 @@ def test_two_processes_train_one_program(tmp_path):
     _assert_same_metrics(ref, multi)  # one metrics file, each (seed, episode) row once
     assert json.loads((multi / "summary.json").read_text())["devices"] == 2
     steps = sorted(int(p.name) for p in (multi / "checkpoints").iterdir() if p.name.isdigit())
-    assert steps == [1, 2]
+    assert steps == [2, 3]  # the last two (orbax keeps 2)
     # the checkpoint written by two processes loads in this (one-device) process
     from asp_jax import policy
 

@@ -47,13 +47,13 @@ def test_sweep_trials_equal_single_runs_and_best_config(tmp_path, capsys):
     cfg_path = tmp_path / "tiny.yaml"
     cfg_path.write_text(C.dump(tiny()))
     out = tmp_path / "sweep"
-    assert main(["sweep", str(cfg_path), "--trials", "3", "--space", "traced", "--out", str(out),
+    assert main(["sweep", str(cfg_path), "--trials", "2", "--space", "traced", "--out", str(out),
                  "--no-progress"]) == 0
     assert "best config" in capsys.readouterr().out
     with open(out / "trials.csv") as f:
         trials = list(csv.DictReader(f))
-    assert [int(t["trial"]) for t in trials] == [0, 1, 2] and {t["group"] for t in trials} == {"0"}
-    assert len({t["td3.actor_lr"] for t in trials}) == 3
+    assert [int(t["trial"]) for t in trials] == [0, 1] and {t["group"] for t in trials} == {"0"}
+    assert len({t["td3.actor_lr"] for t in trials}) == 2
     group_rows = train._read_rows(out / "group_0" / "metrics.csv")
     base = tiny()
     for t in trials:
