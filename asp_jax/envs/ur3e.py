@@ -125,6 +125,20 @@ def _cross(a, b):
             _sub(_mul(a[0], b[1]), _mul(a[1], b[0])))
 
 
+def _through_memory(xs):
+    """The scalars ``xs``, unchanged, but computed once and read back from memory by their consumers.
+
+    XLA's CPU loop fusion duplicates cheap producers into every fusion that reads them: without this, the
+    6 joint cosines and sines were recomputed in each of ~42 fusions of a substep (252 ``cosine`` ops in
+    the optimised HLO for 18 in the traced program). ``lax.optimization_barrier`` does not stop it (the
+    CPU pipeline expands barriers before fusion); a small ``dot`` with the identity is not fused into
+    elementwise loops, so it materialises its input. Exact (x * 1 + 0 terms); ~1.5-2.3x faster substeps
+    for B >= 32, about even at B = 16-20 (bench/README.md)."""
+    x = jnp.stack(xs)
+    y = jnp.eye(x.shape[0], dtype=x.dtype) @ x
+    return tuple(y[i] for i in range(len(xs)))
+
+
 def _const_vec(x):
     return tuple(float(v) for v in x)
 
@@ -245,6 +259,10 @@ class ChainDynamics:
     # -- dynamics ------------------------------------------------------------------------------
     def _frames(self, q):
         """World rotation, joint anchor/axis and inertial frame of each body, as scalar tuples."""
+        angle = {b: _sub(q[self.dof[b]], self.qpos0[self.dof[b]]) for b in range(1, self.nbody)}
+        hinges = [b for b in range(1, self.nbody) if self.jtype[b] == 3]
+        trig = _through_memory([jnp.cos(angle[b]) for b in hinges] + [jnp.sin(angle[b]) for b in hinges])
+        cos_sin = {b: (trig[i], trig[len(hinges) + i]) for i, b in enumerate(hinges)}
         R = [((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))]
         p = [(0.0, 0.0, 0.0)]
         anchor, axis = [None], [None]
@@ -254,12 +272,11 @@ class ChainDynamics:
             rot = _mm(Rp, self.bmat[b])
             a = _vadd(pos, _mv(rot, self.jpos[b]))
             ax = _mv(rot, self.jaxis[b])
-            qi = _sub(q[self.dof[b]], self.qpos0[self.dof[b]])
             if self.jtype[b] == 3:  # hinge
-                rot = _mm(rot, _axis_rot(self.jaxis[b], jnp.cos(qi), jnp.sin(qi)))
+                rot = _mm(rot, _axis_rot(self.jaxis[b], *cos_sin[b]))
                 pos = _vsub(a, _mv(rot, self.jpos[b]))
             else:  # slide
-                pos = _vadd(pos, _vscale(ax, qi))
+                pos = _vadd(pos, _vscale(ax, angle[b]))
             R.append(rot)
             p.append(pos)
             anchor.append(a)
