@@ -343,6 +343,24 @@ def test_fast_physics_matches_mjx(env, fns):
     assert max_qvel > 0.3  # the arm really moves
 
 
+def test_fast_substep_computes_each_joint_cosine_once(env):
+    """Guards the optimisation in ``ur3e._through_memory``: XLA's CPU fusion recomputed the joint cosines in
+    every fusion of a batched substep (252 ``cosine`` ops in the optimised HLO for 6 hinges; ~2x slower).
+    The substep's traced program and its compiled HLO must hold about the same number."""
+    ch = env._chain
+
+    def substep(q, v, c):
+        out = ch.step(tuple(q), tuple(v), tuple(c))
+        return tuple(jnp.stack(x) for x in out)
+
+    B = 64
+    args = (jnp.zeros((B, env.sys.nq)), jnp.zeros((B, env.sys.nv)), jnp.zeros((B, env.sys.nu)))
+    lowered = jax.jit(jax.vmap(substep)).lower(*args)
+    traced = lowered.as_text().count("cosine")
+    compiled = lowered.compile().as_text().count("cosine(")
+    assert 0 < compiled <= 2 * traced, (traced, compiled)
+
+
 def _device_put_replicated(x, devices):
     """jax 0.10 removed ``jax.device_put_replicated``, which Brax 0.14.2's trainers still call; this is
     its documented drop-in (stack one copy per device). It patches jax for Brax, not the env."""
