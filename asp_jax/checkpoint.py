@@ -48,12 +48,13 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
     abstract = jax.tree.map(_abstract, like)
     with _manager(run_dir, create=False) as mngr:
         meta = mngr.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
-        saved = _without(meta.get("config") or {}, ignore)
-        if expect_config is not None and saved != _without(expect_config, ignore):
-            diff = _first_difference(saved, _without(expect_config, ignore))
-            raise CheckpointMismatch(
-                f"{run_dir}: checkpoint {step} was written with a different config ({diff}); refusing to resume"
-            )
+        if expect_config is not None:
+            saved, want = _without(meta.get("config") or {}, ignore), _without(expect_config, ignore)
+            if saved != want:
+                raise CheckpointMismatch(
+                    f"{run_dir}: checkpoint {step} was written with a different config "
+                    f"({_first_difference(saved, want)}); refusing to resume"
+                )
         try:
             out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract)))
         except (ValueError, KeyError) as e:

@@ -116,9 +116,7 @@ def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: in
     cfg_path = run_dir / "config.yaml"
     if not cfg_path.is_file():
         raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
-    cfg = C.load(cfg_path)
-    if episodes is not None:
-        cfg = C.from_dict(C.apply_overrides(C.to_dict(cfg), {"train.episodes": episodes}), f"{cfg_path} + --episodes")
+    cfg = C.load(cfg_path, None if episodes is None else {"train.episodes": episodes})
     if (run_dir / "sweep_group.json").exists():
         raise RunError(f"{run_dir}: a group of an 'asp-jax sweep' (per-trial hyperparameters) cannot be resumed")
     if cfg.curriculum.name == "none":

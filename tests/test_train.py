@@ -134,7 +134,7 @@ def test_resume_continues_exactly_and_refuses_changed_config(tmp_path, monkeypat
 
     # A finished 8-episode run extended to 24 episodes equals the 24-episode run; it cannot be cut below
     # what its checkpoint holds, and --episodes changes nothing else.
-    short = C.from_dict(C.apply_overrides(C.to_dict(cfg), {"train.episodes": 8}))
+    short = tiny(**VARIANTS["asp_sparse_window"], **{"train.episodes": 8})
     train.run(short, tmp_path / "ext", progress=False, plots=False)
     train.resume(tmp_path / "ext", progress=False, plots=False, episodes=24)
     assert _strip_wall(read_metrics(tmp_path / "ext")) == _strip_wall(read_metrics(tmp_path / "full"))
