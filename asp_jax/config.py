@@ -141,6 +141,8 @@ class CurriculumConfig:
     num_alices: int = _f(1, lo=1, doc="several Alices take turns")
     her_strategy: str = _f("future", choices=("future", "final", "episode"))
     her_k: int = _f(4, lo=0, doc="relabelled goals per transition")
+    hindsight: bool = _f(False, doc="HER relabelling (her_k, her_strategy) of Bob's minibatches under asp/random too"
+                                    " (not in the thesis); 'her' always relabels")
 
 
 @dataclass(frozen=True)
@@ -271,6 +273,11 @@ def _cross_checks(cfg: Config, source: str) -> None:
     if e.name != "pendulum" and c.name == "none":
         raise ConfigError(
             f"{source}: curriculum.name = 'none': env {e.name!r} is goal-conditioned; use random, asp or her"
+        )
+    if c.hindsight and (c.name == "none" or c.her_k < 1):
+        raise ConfigError(
+            f"{source}: curriculum.hindsight = true needs a goal-conditioned curriculum and curriculum.her_k >= 1"
+            f" (got name {c.name!r}, her_k {c.her_k})"
         )
     if e.name == "pointmass" and e.reward != "sparse":
         raise ConfigError(f"{source}: env.reward = {e.reward!r}: the point mass has only the 'sparse' reward")

@@ -233,7 +233,7 @@ class Program:
     def _sample(self, buffer, key: jax.Array) -> dict:
         n = self.bob_spec.batch_size
         cur = self.cfg.curriculum
-        if cur.name == "her" and cur.her_k > 0:
+        if (cur.name == "her" or cur.hindsight) and cur.her_k > 0:
             return her.sample(self.env, buffer, key, n, cur.her_k, cur.her_strategy)
         return replay.sample(buffer, key, n)
 

@@ -52,6 +52,7 @@ def test_overrides(tmp_path):
         ("", ["train.num_envs=7"], r"train\.eval_every = 100: must be a multiple of train\.num_envs"),
         ("env: {name: pendulum}\n", [], r"pendulum is not goal-conditioned"),
         ("td3: [1, 2]\n", [], r"td3 must be a mapping"),
+        ("curriculum: {name: asp, hindsight: true, her_k: 0}\n", [], r"hindsight = true needs .* her_k 0"),
     ],
 )
 def test_validation_errors(tmp_path, text, overrides, expect):

@@ -30,8 +30,9 @@ VARIANTS = {
         "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.behaviour_cloning": True,
         "curriculum.random_init": True, "curriculum.random_goal_every": 2, "curriculum.num_alices": 2,
     },
-    "asp_sparse_window": {"curriculum.name": "asp", "curriculum.alice_reward": "sparse",
-                          "curriculum.dynamic_window": True, "ppo.num_minibatches": 2},
+    "asp_sparse_window_hindsight": {"curriculum.name": "asp", "curriculum.alice_reward": "sparse",
+                                    "curriculum.dynamic_window": True, "curriculum.hindsight": True,
+                                    "ppo.num_minibatches": 2},
     "asp_time_bounded_steps": {"curriculum.name": "asp", "curriculum.alice_reward": "time_bounded",
                                "td3.train_freq": 1, "td3.train_freq_unit": "step", "env.dim": 2},
 }
@@ -63,6 +64,15 @@ def test_every_curriculum_variant_runs(tmp_path, name):
             assert 1.0 <= w <= cfg.ppo.max_steps
     else:
         assert not cur["from_alice"].any()
+
+
+@pytest.mark.parametrize("name, relabels", [("random", False), ("her", True), ("asp_sparse_window_hindsight", True),
+                                            ("asp_time_bounded_steps", False)])
+def test_bob_minibatches_are_relabelled_exactly_with_her_or_hindsight(name, relabels):
+    prog = Program.build(tiny(**VARIANTS[name]))
+    state = jax.eval_shape(prog.init, np.int32(0))
+    batch = jax.eval_shape(prog._sample, state.buffer, jax.random.PRNGKey(0))
+    assert ("relabelled" in batch) == relabels
 
 
 def _chunk_once(cfg, seeds):
@@ -107,7 +117,7 @@ def _strip_wall(rows):
 
 
 def test_resume_continues_exactly_and_refuses_changed_config(tmp_path, monkeypatch):
-    cfg = tiny(**VARIANTS["asp_sparse_window"], **{"train.episodes": 24})
+    cfg = tiny(**VARIANTS["asp_sparse_window_hindsight"], **{"train.episodes": 24})
     train.run(cfg, tmp_path / "full", progress=False, plots=False)
 
     # Interrupt after the first chunk (as a killed process would), then resume.
@@ -134,7 +144,7 @@ def test_resume_continues_exactly_and_refuses_changed_config(tmp_path, monkeypat
 
     # A finished 8-episode run extended to 24 episodes equals the 24-episode run; it cannot be cut below
     # what its checkpoint holds, and --episodes changes nothing else.
-    short = tiny(**VARIANTS["asp_sparse_window"], **{"train.episodes": 8})
+    short = tiny(**VARIANTS["asp_sparse_window_hindsight"], **{"train.episodes": 8})
     train.run(short, tmp_path / "ext", progress=False, plots=False)
     train.resume(tmp_path / "ext", progress=False, plots=False, episodes=24)
     assert _strip_wall(read_metrics(tmp_path / "ext")) == _strip_wall(read_metrics(tmp_path / "full"))

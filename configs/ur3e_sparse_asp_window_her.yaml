@@ -1,0 +1,14 @@
+# Not in the thesis: the ASP + dynamic windowing run of Table B.7 (configs/ur3e_sparse_asp_window.yaml) with
+# hindsight relabelling of Bob's minibatches (HER, future strategy, 4 relabelled goals, as Table 7.2).
+# Alice proposes Bob's goals as in B.7; HER only changes which goals Bob's updates see.
+# Every other value is B.7's.
+name: ur3e_sparse_asp_window_her
+env: {name: ur3e, reward: sparse, init: random, goal_sampler: spherical}
+ppo: {lr: 0.001, clip_eps: 0.2, max_grad_norm: 0.5, epochs: 10, gamma: 0.99, gae_lambda: 0.95,
+      vf_coef: 0.5, ent_coef: 0.00108, hidden: 128, max_steps: 150}
+td3: {actor_lr: 0.000922, critic_lr: 0.001, expl_noise: 0.385, batch_size: 128, buffer_size: 1000000, gamma: 0.99,
+      policy_delay: 2, target_noise: 0.2, target_noise_clip: 0.5, hidden: 256, max_steps: 150,
+      train_freq: 35, train_freq_unit: episode}
+curriculum: {name: asp, alice_reward: time, dynamic_window: true, random_init: true,
+             hindsight: true, her_strategy: future, her_k: 4}
+train: {episodes: 10000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}
