@@ -77,6 +77,15 @@ def test_every_shipped_config_is_valid():
         C.load(f)
 
 
+def test_asp_window_her_config_is_b7_plus_hindsight():
+    # RESULTS.md reads ur3e_sparse_asp_window_her as "B.7 with HER"; no other value may drift
+    b7, her = (C.to_dict(C.load(REPO / "configs" / f)) for f in ("ur3e_sparse_asp_window.yaml",
+                                                                 "ur3e_sparse_asp_window_her.yaml"))
+    assert her["curriculum"].pop("hindsight") is True and b7["curriculum"].pop("hindsight") is False
+    assert (her.pop("name"), b7.pop("name")) == ("ur3e_sparse_asp_window_her", "ur3e_sparse_asp_window")
+    assert her == b7
+
+
 def test_cli_bad_config_exits_with_one_line(tmp_path):
     p = write(tmp_path, "td3: {actor_lr: -1}\n")
     r = subprocess.run(
