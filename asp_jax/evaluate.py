@@ -29,7 +29,11 @@ def evaluate_bob(
     env, policy: Callable[[jax.Array], jax.Array], key: jax.Array, n_goals: int, horizon: int,
     init: str = "home",
 ) -> dict[str, jax.Array]:
-    """Success rate, mean time to goal (over successes) and mean final distance on ``n_goals`` goals."""
+    """Success rate, mean time to goal (over successes), mean final distance and mean action change on
+    ``n_goals`` goals. ``action_change`` is the mean over episodes of the mean ``||a_t - a_{t-1}||_2``
+    between consecutive actions of one episode, in policy units ([-1, 1] per dimension, so at most
+    ``2 sqrt(action_dim)``): how shaky Bob's motion is (thesis §7.3.2 on BC). NaN if no episode took two
+    steps."""
     k_goal, k_init, k_reset = jax.random.split(key, 3)
     goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, n_goals))
     if init == "home":
@@ -42,16 +46,24 @@ def evaluate_bob(
 
     def one(k, init_q, goal):
         s0 = env.reset(k, init=init_q, goal=goal)
-        _, res, _ = bob_episode(env, act, s0, goal, horizon, k)
-        return res
+        traj, res, _ = bob_episode(env, act, s0, goal, horizon, k)
+        pair = traj.mask[1:] & traj.mask[:-1]  # consecutive steps both taken
+        change = jnp.linalg.norm(traj.action[1:] - traj.action[:-1], axis=-1)
+        n_pairs = jnp.sum(pair)
+        return res, jnp.sum(jnp.where(pair, change, 0.0)), n_pairs
 
-    res = jax.vmap(one)(jax.random.split(k_reset, n_goals), inits, goals)
+    res, change_sum, n_pairs = jax.vmap(one)(jax.random.split(k_reset, n_goals), inits, goals)
+    has_pairs = n_pairs > 0
+    per_episode = change_sum / jnp.maximum(n_pairs, 1)
+    n_with = jnp.sum(has_pairs)
     succ = res.success.astype(jnp.float32)
     n_succ = jnp.sum(succ)
     return {
         "success": jnp.mean(succ),
         "time_to_goal": jnp.where(n_succ > 0, jnp.sum(res.length * succ) / jnp.maximum(n_succ, 1), jnp.nan),
         "final_distance": jnp.mean(res.final_distance),
+        "action_change": jnp.where(n_with > 0, jnp.sum(jnp.where(has_pairs, per_episode, 0.0))
+                                   / jnp.maximum(n_with, 1), jnp.nan),
         "goals": goals,
         "goal_success": res.success,
     }
@@ -92,7 +104,8 @@ def evaluate_run(run_dir, goals: int = 20) -> dict:
             for i, seed in enumerate(seeds):
                 rows.append({"seed": int(seed), "goals": label, "init": init, "n": goals,
                              "success": float(out["success"][i]), "time_to_goal": float(out["time_to_goal"][i]),
-                             "final_distance": float(out["final_distance"][i])})
+                             "final_distance": float(out["final_distance"][i]),
+                             "action_change": float(out["action_change"][i])})
     # The trainer's last evaluation, on the same goals (eval_key of the last evaluation index).
     last = jax.jit(jax.vmap(lambda bob, s, idx: run_one(prog.env, bob, eval_key(s, idx), cfg.train.eval_goals,
                                                          "home")))
@@ -110,11 +123,12 @@ def main(run_dir, episodes: int = 20, out_json=None) -> dict:
 
     res = evaluate_run(run_dir, goals=episodes)
     t = Table(title=f"{run_dir}: checkpoint after {res['episodes']} episodes per seed")
-    for col in ("seed", "goals", "init", "n", "success", "time to goal", "final distance"):
+    # two-line headers keep the table within an 80-column terminal
+    for col in ("seed", "goals", "init", "n", "success", "time to\ngoal", "final\ndistance", "action\nchange"):
         t.add_column(col, justify="right")
     for r in res["rows"]:
         t.add_row(str(r["seed"]), r["goals"], r["init"], str(r["n"]), f"{r['success']:.2f}",
-                  f"{r['time_to_goal']:.1f}", f"{r['final_distance']:.3f}")
+                  f"{r['time_to_goal']:.1f}", f"{r['final_distance']:.3f}", f"{r['action_change']:.3f}")
     console = Console()
     console.print(t)
     rep = ", ".join(f"seed {s}: {v:.2f}" for s, v in res["last_evaluation_reproduced"].items())

@@ -70,7 +70,9 @@ def test_eval_reproduces_last_evaluation(run_dir, capsys, tmp_path):
     trainer = {int(r["seed"]): float(r["eval_success"]) for r in rows if r["episode"] == "16"}
     assert {int(k): v for k, v in res["last_evaluation_reproduced"].items()} == pytest.approx(trainer)
     assert len(res["rows"]) == 2 * 2  # seeds x (home, random)
-    assert "time to goal" in capsys.readouterr().out
+    assert all(0.0 <= r["action_change"] <= 2.0 for r in res["rows"])  # 1-D actions in [-1, 1]
+    printed = capsys.readouterr().out
+    assert all(w in printed for w in ("time to", "distance", "change")) and "…" not in printed
 
 
 def test_plot_command_compares_runs(run_dir, tmp_path, capsys):
