@@ -85,7 +85,9 @@ def restore_program_state(run_dir: Path) -> tuple[Any, Any, int]:
     prog = Program.build(cfg)
     like = jax.eval_shape(jax.vmap(prog.init), seed_array(cfg))
     try:
-        state, meta = checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg))
+        # The episode total does not shape a checkpoint's state, and `train --resume DIR --episodes M` leaves
+        # checkpoints written under the old total (all of them when it had no chunk left to run).
+        state, meta = checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg), ignore=("train.episodes",))
     except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
         raise UserError(str(e)) from None
     return prog, state, int(meta["chunk"])

@@ -2,6 +2,7 @@
 
 import csv
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -73,6 +74,19 @@ def test_eval_reproduces_last_evaluation(run_dir, capsys, tmp_path):
     assert all(0.0 <= r["action_change"] <= 2.0 for r in res["rows"])  # 1-D actions in [-1, 1]
     printed = capsys.readouterr().out
     assert all(w in printed for w in ("time to", "distance", "change")) and "…" not in printed
+
+
+def test_eval_loads_a_checkpoint_written_under_another_episode_total(run_dir, tmp_path, capsys):
+    # `train --resume DIR --episodes M` rewrites config.yaml before it runs; stopped before its first new
+    # checkpoint (or with no chunk left to run), the latest checkpoint still holds the old total.
+    run = tmp_path / "run"
+    shutil.copytree(run_dir, run)
+    assert cli.main(["train", "--resume", str(run), "--episodes", "24", "--no-progress"]) == 0
+    shutil.rmtree(run / "checkpoints" / "3")  # as if stopped during chunk 3
+    assert "episodes: 24" in (run / "config.yaml").read_text()
+    code = cli.main(["eval", str(run), "--goals", "2", "--json", str(tmp_path / "e.json")])
+    assert code == 0, capsys.readouterr().err
+    assert json.loads((tmp_path / "e.json").read_text())["episodes"] == 16
 
 
 def test_plot_command_compares_runs(run_dir, tmp_path, capsys):
