@@ -53,17 +53,14 @@ def evaluate_bob(
         return res, jnp.sum(jnp.where(pair, change, 0.0)), n_pairs
 
     res, change_sum, n_pairs = jax.vmap(one)(jax.random.split(k_reset, n_goals), inits, goals)
-    has_pairs = n_pairs > 0
-    per_episode = change_sum / jnp.maximum(n_pairs, 1)
-    n_with = jnp.sum(has_pairs)
+    per_episode = jnp.where(n_pairs > 0, change_sum / jnp.maximum(n_pairs, 1), jnp.nan)
     succ = res.success.astype(jnp.float32)
     n_succ = jnp.sum(succ)
     return {
         "success": jnp.mean(succ),
         "time_to_goal": jnp.where(n_succ > 0, jnp.sum(res.length * succ) / jnp.maximum(n_succ, 1), jnp.nan),
         "final_distance": jnp.mean(res.final_distance),
-        "action_change": jnp.where(n_with > 0, jnp.sum(jnp.where(has_pairs, per_episode, 0.0))
-                                   / jnp.maximum(n_with, 1), jnp.nan),
+        "action_change": jnp.nanmean(per_episode),  # NaN when no episode took two steps
         "goals": goals,
         "goal_success": res.success,
     }
