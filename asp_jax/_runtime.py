@@ -4,7 +4,9 @@ Imported first by ``asp_jax/__init__.py``.
 
 - XLA's CPU fusion emitters (on by default since jax 0.7.2) make MJX under ``vmap`` ~100x slower on
   CPU (SPEC §7; measured in ``bench/bench_env.py``). We turn them off through ``XLA_FLAGS`` unless the
-  user already chose a value for that flag. ``ASP_JAX_FUSION_EMITTERS=1`` keeps XLA's default.
+  user already chose a value for that flag (``ASP_JAX_FUSION_EMITTERS=1`` keeps XLA's default) or
+  jaxlib no longer knows the flag (0.11 and later); the trainer turns them back on per program where
+  they help (``train.compiler_options``).
 - A persistent compilation cache (``JAX_COMPILATION_CACHE_DIR``, default ``~/.cache/asp_jax/jax``)
   so a second run of the same program skips compilation; set it to an empty string to disable.
 - MJX prints two lines at import when NVIDIA Warp is absent (it is optional); we import it quietly.
@@ -28,9 +30,23 @@ import sys
 FUSION_FLAG = "--xla_cpu_use_fusion_emitters"
 
 
+def fusion_emitters_option_known() -> bool:
+    """jaxlib 0.10 has the flag; jaxlib 0.11.2 aborts on it as an unknown ``XLA_FLAGS`` entry and refuses
+    it as a compile option (seen in bench/GPU.md's test on jax 0.11.2), so from 0.11 on it is left out."""
+    try:
+        from importlib import metadata
+
+        v = tuple(int(p) for p in metadata.version("jaxlib").split(".")[:2])
+    except Exception:  # pragma: no cover - no or unparsable jaxlib: do not risk an abort
+        return False
+    return v < (0, 11)
+
+
 def configure_xla_flags() -> None:
     flags = os.environ.get("XLA_FLAGS", "")
     if FUSION_FLAG in flags or os.environ.get("ASP_JAX_FUSION_EMITTERS", "0") == "1":
+        return
+    if not fusion_emitters_option_known():
         return
     if "jax" in sys.modules and _backend_initialised():
         return  # too late to change flags for this process; the benchmark reports which mode is active

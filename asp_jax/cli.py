@@ -174,7 +174,7 @@ def cmd_render(args) -> int:
     return 0
 
 
-BENCHES = {"env": "bench_env.py", "learners": "validate_learners.py", "sb3": "bench_gym_vs_sb3.py",
+BENCHES = {"env": "bench_env.py", "learner": "bench_learner.py", "learners": "validate_learners.py", "sb3": "bench_gym_vs_sb3.py",
            "seeds": "bench_seeds.py", "program": "bench_program.py"}
 
 

@@ -158,7 +158,8 @@ class TrainConfig:
     updates_ratio: float = _f(1.0, lo=0.0, doc="scales Bob's updates per iteration (thesis rate x B x ratio)")
     cpu_fusion_emitters: str = _f(
         "auto", choices=("auto", "enabled", "disabled"),
-        doc="XLA CPU fusion emitters for the training program; auto = disabled for MJX envs (100x), else enabled",
+        doc="XLA CPU fusion emitters for the training program; auto = disabled for the UR3e with physics mjx "
+            "(MJX's step ~100x slower with them), else enabled (Bob's updates ~1.4x faster)",
     )
 
 

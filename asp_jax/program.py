@@ -25,6 +25,7 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 from flax import struct
 
 from asp_jax import replay
@@ -78,6 +79,8 @@ class Program:
     # NamedSharding of the B axis when each seed's parallel episodes are split over devices (set by the
     # trainer when there are fewer seeds than devices; used under vmap(spmd_axis_name="seeds")), or None
     batch_sharding: Any = None
+    # True when a sweep writes per-seed values of td3.train_freq into SeedState (update counts differ per seed)
+    traced_train_freq: bool = False
 
     def _split_batch(self, x):
         if self.batch_sharding is None:
@@ -230,6 +233,18 @@ class Program:
         per = B if t.train_freq_unit == "episode" else bob_steps
         return jnp.round(train_freq * self.cfg.train.updates_ratio * per).astype(jnp.int32)
 
+    @property
+    def static_updates(self) -> int | None:
+        """Bob's updates per iteration when they are a fixed multiple of the policy delay (``episode``
+        unit, ``train_freq`` not traced per seed): then every seed's update count stays a multiple of the
+        delay, the delay's phase is known statically and ``_bob_updates`` runs ``td3.update_block``s.
+        None otherwise (the general loop)."""
+        t = self.cfg.td3
+        if t.train_freq_unit != "episode" or self.traced_train_freq:
+            return None
+        n = int(np.round(np.float32(t.train_freq) * np.float32(self.cfg.train.updates_ratio) * np.int32(self.num_envs)))
+        return n if n % self.bob_spec.policy_delay == 0 else None
+
     def _sample(self, buffer, key: jax.Array) -> dict:
         n = self.bob_spec.batch_size
         cur = self.cfg.curriculum
@@ -239,21 +254,39 @@ class Program:
 
     def _bob_updates(self, bob, buffer, key: jax.Array, bob_steps: jax.Array,
                      train_freq: jax.Array) -> tuple[Any, dict]:
+        """Update i of an iteration samples with ``fold_in(key, i)`` in both loops, so they train alike."""
         ready = buffer.size >= max(self.bob_spec.batch_size, self.cfg.td3.learning_starts)
-        n = jnp.where(ready, self._num_updates(bob_steps, train_freq), 0)
+        sample = lambda i: jax.random.split(jax.random.fold_in(key, i))
+        batch = lambda k: to_td3_batch(self._sample(buffer, k))
+        zeros = {k: jnp.float32(0.0) for k in ("critic_loss", "q_mean", "actor_loss", "actor_updated")}
+        add = lambda acc, m: {k: acc[k] + m[k] for k in acc}
+        n_static, d = self.static_updates, self.bob_spec.policy_delay
 
-        def body(i, carry):
-            bob, acc = carry
-            k_s, k_u = jax.random.split(jax.random.fold_in(key, i))
-            bob, m = td3.update(self.bob_spec, bob, to_td3_batch(self._sample(buffer, k_s)), k_u)
-            acc = jax.tree.map(lambda a, b: a + b, acc, _td3_metrics(m))
-            return bob, acc
+        if n_static is not None:
+            def block(j, carry):
+                bob, acc = carry
+                keys = [sample(j * d + r) for r in range(d)]
+                bob, m = td3.update_block(self.bob_spec, bob, [batch(k_s) for k_s, _ in keys], [k for _, k in keys])
+                return bob, add(acc, m | {"actor_updated": jnp.float32(1.0)})
 
-        zeros = {"td3_critic_loss": 0.0, "td3_actor_loss": 0.0, "td3_q": 0.0}
-        zeros = jax.tree.map(lambda z: jnp.zeros((), jnp.float32), zeros)
-        bob, acc = jax.lax.fori_loop(0, n, body, (bob, zeros))
-        denom = jnp.maximum(n, 1).astype(jnp.float32)
-        out = {k: jnp.where(n > 0, v / denom, jnp.nan) for k, v in acc.items()}
+            # under vmap a batched `ready` makes this a select between the two results, once per iteration
+            bob, acc = jax.lax.cond(ready, lambda b: jax.lax.fori_loop(0, n_static // d, block, (b, zeros)),
+                                    lambda b: (b, zeros), bob)
+            n = jnp.where(ready, n_static, 0)
+        else:
+            n = jnp.where(ready, self._num_updates(bob_steps, train_freq), 0)
+
+            def body(i, carry):
+                bob, acc = carry
+                k_s, k_u = sample(i)
+                bob, m = td3.update(self.bob_spec, bob, batch(k_s), k_u)
+                return bob, add(acc, m)
+
+            bob, acc = jax.lax.fori_loop(0, n, body, (bob, zeros))
+        per_update = jnp.maximum(n, 1).astype(jnp.float32)
+        out = {"td3_critic_loss": acc["critic_loss"] / per_update, "td3_q": acc["q_mean"] / per_update,
+               "td3_actor_loss": acc["actor_loss"] / jnp.maximum(acc["actor_updated"], 1.0)}
+        out = {k: jnp.where(n > 0, v, jnp.nan) for k, v in out.items()}
         out["td3_updates"] = n
         return bob, out
 
@@ -272,10 +305,3 @@ class Program:
         return st, {"iter": metrics, "eval": ev, "env_steps": st.env_steps,
                     "alice_env_steps": st.alice_env_steps, "episodes": st.iteration * self.num_envs}
 
-
-def _td3_metrics(m: dict) -> dict:
-    return {
-        "td3_critic_loss": jnp.asarray(m.get("critic_loss", jnp.nan), jnp.float32),
-        "td3_actor_loss": jnp.asarray(m.get("actor_loss", jnp.nan), jnp.float32),
-        "td3_q": jnp.asarray(m.get("q", m.get("q_mean", jnp.nan)), jnp.float32),
-    }

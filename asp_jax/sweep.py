@@ -146,7 +146,8 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
         if progress:
             print(f"sweep: group {g + 1}/{len(groups)}: trials {idx} ({', '.join(f'{f}={first[f]}' for f in static)})")
         train.run(gcfg, out_dir / f"group_{g}", progress=progress, plots=False,
-                  seeds=seeds, init_hook=lambda st, prog, idx=idx: _set_traced(st, prog, [values[i] for i in idx]))
+                  seeds=seeds, init_hook=lambda st, prog, idx=idx: _set_traced(st, prog, [values[i] for i in idx]),
+                  traced_train_freq=any(p.field == "td3.train_freq" and p.traced for p in space))
         atomic_write_json(out_dir / f"group_{g}" / "trials.json",
                           [{"trial": i, "seed": cfg.train.seed + i, **values[i]} for i in idx])
         rows = train._read_rows(out_dir / f"group_{g}" / "metrics.csv")

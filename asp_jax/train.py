@@ -33,7 +33,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from asp_jax import checkpoint, replay, sharding
+from asp_jax import _runtime, checkpoint, replay, sharding
 from asp_jax import config as C
 from asp_jax.errors import UserError
 from asp_jax.files import atomic_save_npz, atomic_write_json, atomic_write_text, read_text
@@ -58,8 +58,6 @@ def versions() -> dict:
             out[p] = metadata.version(p)
         except metadata.PackageNotFoundError:
             out[p] = None
-    from asp_jax import _runtime
-
     out |= {"python": platform.python_version(), "machine": platform.machine(), "processor": platform.processor(),
             "devices": [str(d) for d in jax.devices()], "xla_cpu_fusion_emitters_disabled":
             _runtime.fusion_emitters_disabled()}
@@ -75,13 +73,14 @@ def default_run_dir(cfg: C.Config) -> Path:
 
 def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots: bool = True,
         devices: int | None = None, seeds: list[int] | None = None, init_hook=None,
-        split_episodes: bool = False) -> dict:
+        split_episodes: bool = False, traced_train_freq: bool = False) -> dict:
     """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary.
 
     ``devices``: how many of jax's devices the seed axis is split over (None: all; see ``sharding.train_mesh``);
     the result does not depend on it (tested). ``seeds`` and ``init_hook(state, prog) -> state`` are for
-    ``asp_jax.sweep`` (explicit seeds, per-seed hyperparameters written after init); such a run is marked
-    in ``sweep_group.json`` and cannot be resumed."""
+    ``asp_jax.sweep`` (explicit seeds, per-seed hyperparameters written after init; ``traced_train_freq``
+    when the hook writes per-seed ``train_freq`` values); such a run is marked in ``sweep_group.json`` and
+    cannot be resumed."""
     if cfg.curriculum.name == "none":
         from asp_jax import train_single
 
@@ -92,7 +91,7 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
     _prepare_dir(out_dir, cfg, write=is_main_process())
     from asp_jax.program import bob_example
 
-    prog, mesh = build_sharded(cfg, devices, split_episodes)
+    prog, mesh = build_sharded(cfg, devices, split_episodes, traced_train_freq)
     replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds // jax.process_count())
     if seeds is not None:
         if len(seeds) != cfg.train.seeds:
@@ -154,7 +153,7 @@ def is_main_process() -> bool:
     return jax.process_index() == 0
 
 
-def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = False):
+def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = False, traced_train_freq: bool = False):
     """The program and its mesh: seeds over devices and, with ``split_episodes``, each seed's B episodes
     over the devices left over. The episode split gives the same results (tested) but XLA's partitioner
     adds collectives inside the rollouts: 8x slower than one device for the UR3e on CPU (bench/README.md),
@@ -166,7 +165,7 @@ def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = Fal
 
     from asp_jax.program import Program
 
-    prog = Program.build(cfg)
+    prog = dataclasses.replace(Program.build(cfg), traced_train_freq=traced_train_freq)
     mesh = sharding.train_mesh(cfg.train.seeds, cfg.train.num_envs, devices, split_episodes=split_episodes)
     if mesh.shape["batch"] > 1:
         prog = dataclasses.replace(prog, batch_sharding=NamedSharding(mesh, P("batch")))
@@ -208,18 +207,17 @@ def _prepare_dir(out_dir: Path, cfg: C.Config, write: bool = True) -> None:
     atomic_write_json(out_dir / "versions.json", versions())
 
 
-MJX_ENVS = ("ur3e",)
-
-
 def compiler_options(cfg: C.Config) -> dict:
-    """Per-program XLA options. On CPU, the fusion emitters make MJX ~100x slower (``asp_jax._runtime``
-    turns them off process-wide) but the learners' small matmuls under ``vmap`` ~1.5x faster, so a
-    program without MJX gets them back (measured: bench/README.md)."""
-    if jax.default_backend() != "cpu":
+    """Per-program XLA options. On CPU, the fusion emitters make MJX's step ~100x slower under ``vmap``
+    (``asp_jax._runtime`` turns them off process-wide) but the learners' updates ~1.4x faster and the
+    UR3e's ``fast`` chain physics only ~1.3x slower, so ``auto`` enables them for every program but the
+    UR3e with ``env.physics: mjx`` (measured: bench/README.md, "Bob's learner"). Where jaxlib no longer
+    has the option (0.11 and later), there is nothing to choose."""
+    if jax.default_backend() != "cpu" or not _runtime.fusion_emitters_option_known():
         return {}
     mode = cfg.train.cpu_fusion_emitters
     if mode == "auto":
-        mode = "disabled" if cfg.env.name in MJX_ENVS else "enabled"
+        mode = "disabled" if cfg.env.name == "ur3e" and cfg.env.physics == "mjx" else "enabled"
     return {"xla_cpu_use_fusion_emitters": mode == "enabled"}
 
 

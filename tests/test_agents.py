@@ -111,6 +111,49 @@ def test_from_config_ddpg_and_traced_defaults():
     hash(spec)  # usable as a static argument
 
 
+def _random_batch(key, n=32):
+    k = jax.random.split(key, 5)
+    return td3.Transition(
+        obs=jax.random.normal(k[0], (n, 2)), action=jax.random.uniform(k[1], (n, 1), minval=-1, maxval=1),
+        reward=jax.random.normal(k[2], (n,)), next_obs=jax.random.normal(k[3], (n, 2)),
+        terminal=jax.random.uniform(k[4], (n,)) < 0.2,
+    )
+
+
+def test_update_is_critic_then_delayed_actor_step_and_block_equals_updates():
+    spec = TD3_SPEC
+    state = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER)
+    b1, b2 = _random_batch(jax.random.PRNGKey(1)), _random_batch(jax.random.PRNGKey(2))
+    k1, k2 = jax.random.PRNGKey(3), jax.random.PRNGKey(4)
+    # by hand: step 1 trains only the critics; step 2 the critics, then the actor on b2 and the targets
+    s1, m1 = jax.jit(partial(td3.update, spec))(state, b1, k1)
+    c1, _ = td3.critic_update(spec, state, b1, k1)
+    _close(s1, c1)
+    assert float(m1["actor_updated"]) == 0.0 and float(m1["actor_loss"]) == 0.0
+    s2, m2 = jax.jit(partial(td3.update, spec))(s1, b2, k2)
+    c2, _ = td3.critic_update(spec, c1, b2, k2)
+    a2, m_a = td3.actor_update(spec, c2, b2)
+    _close(s2, a2)
+    assert float(m2["actor_updated"]) == 1.0 and float(m2["actor_loss"]) == pytest.approx(float(m_a["actor_loss"]))
+    # the actor's loss is -Q_1 alone: the first critic, computed without the second
+    a = spec.actor.apply(c2.actor_params, b2.obs)
+    np.testing.assert_allclose(td3.q1(spec, c2.critic_params, b2.obs, a),
+                               spec.critic.apply(c2.critic_params, b2.obs, a)[0], rtol=1e-6, atol=1e-6)
+    assert float(m_a["actor_loss"]) == pytest.approx(-float(jnp.mean(td3.q1(spec, c2.critic_params, b2.obs, a))),
+                                                      rel=1e-6)
+    # a block of policy_delay updates from a multiple of the delay equals the two calls
+    blk, m_b = jax.jit(partial(td3.update_block, spec))(state, [b1, b2], [k1, k2])
+    _close(blk, s2)
+    assert int(blk.step) == 2
+    assert float(m_b["critic_loss"]) == pytest.approx(float(m1["critic_loss"] + m2["critic_loss"]), rel=1e-5)
+    # and the actor step is on the block's last batch (it can fail: on b1 it differs)
+    wrong, _ = td3.actor_update(spec, c2, b1)
+    assert not np.allclose(wrong.actor_params["params"]["MLP_0"]["Dense_0"]["kernel"],
+                           blk.actor_params["params"]["MLP_0"]["Dense_0"]["kernel"])
+    with pytest.raises(ValueError, match="policy_delay = 2"):
+        td3.update_block(spec, state, [b1], [k1])
+
+
 def _td3_buffer(key, n=64):
     k1, k2, k3 = jax.random.split(key, 3)
     ex = td3.Transition(jnp.zeros(2), jnp.zeros(1), jnp.zeros(()), jnp.zeros(2), jnp.zeros((), bool))

@@ -2,6 +2,7 @@
 resume continues exactly, mismatched checkpoints are refused."""
 
 import csv
+import dataclasses
 from pathlib import Path
 
 import jax
@@ -95,6 +96,34 @@ def test_vmapped_seed_equals_single_run():
         np.testing.assert_allclose(a, b, rtol=2e-4, atol=2e-5)
     # and the seeds differ from each other
     assert not np.allclose(pick(out_both["iter"]["goal"], 0), pick(out_both["iter"]["goal"], 1))
+
+
+def test_static_update_loop_equals_general_loop():
+    """The UR3e configs' loop (a static count of td3.update_block) trains as the general one (traced
+    count, td3.update's delayed actor under vmap): same learner, metrics and evaluations."""
+    prog = Program.build(tiny(**VARIANTS["her"]))
+    assert prog.static_updates == 8  # train_freq 2 x B 4, a multiple of the delay 2
+    general = dataclasses.replace(prog, traced_train_freq=True)
+    assert general.static_updates is None
+    assert Program.build(tiny(**VARIANTS["asp_time_bounded_steps"])).static_updates is None  # step unit
+    assert Program.build(tiny(**{"td3.train_freq": 1.25})).static_updates is None  # 5 updates: odd
+    seeds = np.asarray([0, 1], np.int32)
+    results = []
+    for p in (prog, general):
+        state = jax.jit(jax.vmap(p.init))(seeds)
+        compiled, _ = train.compile_chunk(p, state, seeds)
+        state, _ = compiled(state, seeds)
+        state, out = compiled(state, seeds)
+        results.append((state, out))
+    (s_static, o_static), (s_general, o_general) = results
+    for a, b in zip(jax.tree.leaves(s_static.bob), jax.tree.leaves(s_general.bob), strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-5)
+    it_s, it_g = o_static["iter"], o_general["iter"]
+    np.testing.assert_array_equal(it_s["td3_updates"], it_g["td3_updates"])
+    assert int(np.sum(it_s["td3_updates"])) == 2 * 2 * 8  # 2 seeds x 2 iterations x 8
+    for k in ("td3_critic_loss", "td3_actor_loss", "td3_q"):
+        np.testing.assert_allclose(it_s[k], it_g[k], rtol=1e-4, atol=1e-5)
+    np.testing.assert_allclose(o_static["eval"]["final_distance"], o_general["eval"]["final_distance"], atol=1e-5)
 
 
 def test_no_recompile_between_chunks(tmp_path, monkeypatch):

@@ -160,13 +160,15 @@ def target_action(spec: TD3Spec, state: TD3State, next_obs: jax.Array, key: jax.
     return jnp.clip(next_a + eps, -1.0, 1.0)
 
 
-def update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
+def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
+    """The critic half of one TD3 update (Algorithm 5 lines 12-15): one Adam step on the twin critics'
+    MSE to y; counts the update in ``state.step``."""
     b = as_transition(batch)
     h = state.hyper
     reward = b.reward.astype(jnp.float32)
     not_terminal = 1.0 - b.terminal.astype(jnp.float32)
 
-    # CRITIC: y = r + gamma (1 - d) min_i Q_targ_i(s', a')
+    # y = r + gamma (1 - d) min_i Q_targ_i(s', a')
     next_a = target_action(spec, state, b.next_obs, key)
     q_next = jnp.min(spec.critic.apply(state.target_critic_params, b.next_obs, next_a), axis=0)
     y = jax.lax.stop_gradient(reward + h.gamma * not_terminal * q_next)
@@ -179,44 +181,66 @@ def update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[
     critic_params, critic_opt, _ = common.apply_adam(
         _ADAM, state.critic_params, c_grads, state.critic_opt, h.critic_lr, h.max_grad_norm
     )
-    step = state.step + 1
+    new = state.replace(critic_params=critic_params, critic_opt=critic_opt, step=state.step + 1)
+    return new, {"critic_loss": c_loss, "q_mean": jnp.mean(q[0])}
 
-    # ACTOR (delayed) + Polyak targets
+
+def q1(spec: TD3Spec, critic_params: Any, obs: jax.Array, action: jax.Array) -> jax.Array:
+    """Q_1(s, a) alone: the first of the stacked critics, without computing the others."""
+    return Critic(spec.hidden, spec.layers, 1).apply(jax.tree.map(lambda p: p[:1], critic_params), obs, action)[0]
+
+
+def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, dict]:
+    """The delayed half (Algorithm 5 lines 16-19): one Adam step of the actor on -Q_1(s, mu(s)) with the
+    current critics, then Polyak averaging of every target with ``tau``."""
+    b = as_transition(batch)
+    h = state.hyper
+
     def actor_loss(ap):
-        a = spec.actor.apply(ap, b.obs)
-        return -jnp.mean(spec.critic.apply(critic_params, b.obs, a)[0])
+        return -jnp.mean(q1(spec, state.critic_params, b.obs, spec.actor.apply(ap, b.obs)))
 
-    def do_actor(_):
-        a_loss, a_grads = jax.value_and_grad(actor_loss)(state.actor_params)
-        actor_params, actor_opt, _ = common.apply_adam(
-            _ADAM, state.actor_params, a_grads, state.actor_opt, h.actor_lr, h.max_grad_norm
-        )
-        return (
-            actor_params, actor_opt, common.polyak(state.target_actor_params, actor_params, h.tau),
-            common.polyak(state.target_critic_params, critic_params, h.tau), a_loss,
-        )
-
-    def skip_actor(_):
-        return (
-            state.actor_params, state.actor_opt, state.target_actor_params, state.target_critic_params,
-            jnp.float32(0.0),
-        )
-
-    updated = step % spec.policy_delay == 0
-    if spec.policy_delay == 1:
-        out = do_actor(None)
-    else:
-        out = jax.lax.cond(updated, do_actor, skip_actor, None)
-    actor_params, actor_opt, target_actor, target_critic, a_loss = out
-    new = state.replace(
-        actor_params=actor_params, critic_params=critic_params, target_actor_params=target_actor,
-        target_critic_params=target_critic, actor_opt=actor_opt, critic_opt=critic_opt, step=step,
+    a_loss, a_grads = jax.value_and_grad(actor_loss)(state.actor_params)
+    actor_params, actor_opt, _ = common.apply_adam(
+        _ADAM, state.actor_params, a_grads, state.actor_opt, h.actor_lr, h.max_grad_norm
     )
-    metrics = {
-        "critic_loss": c_loss, "actor_loss": a_loss, "actor_updated": updated.astype(jnp.float32),
-        "q_mean": jnp.mean(q[0]),
-    }
-    return new, metrics
+    new = state.replace(
+        actor_params=actor_params, actor_opt=actor_opt,
+        target_actor_params=common.polyak(state.target_actor_params, actor_params, h.tau),
+        target_critic_params=common.polyak(state.target_critic_params, state.critic_params, h.tau),
+    )
+    return new, {"actor_loss": a_loss}
+
+
+def update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
+    """One TD3 update: the critic step, and every ``policy_delay``-th one (counted from 1, as SB3) the
+    actor step on the same batch. The delay is a ``lax.cond`` on ``state.step``; under ``vmap`` that
+    becomes a select that computes the actor step every time (see ``update_block`` for a loop that
+    avoids it)."""
+    state, m = critic_update(spec, state, batch, key)
+    updated = state.step % spec.policy_delay == 0
+    if spec.policy_delay == 1:
+        state, m_a = actor_update(spec, state, batch)
+    else:
+        state, m_a = jax.lax.cond(
+            updated, lambda s: actor_update(spec, s, batch),
+            lambda s: (s, {"actor_loss": jnp.float32(0.0)}), state,
+        )
+    return state, m | m_a | {"actor_updated": updated.astype(jnp.float32)}
+
+
+def update_block(spec: TD3Spec, state: TD3State, batches: list, keys: list) -> tuple[TD3State, dict]:
+    """``policy_delay`` updates in a row, equal to as many ``update`` calls when ``state.step`` is a
+    multiple of ``policy_delay`` on entry: a critic step on each batch, then the actor step on the last.
+    The delay is then known statically, so no update computes an actor step it discards (under ``vmap``
+    ``update``'s ``lax.cond`` does). Metrics: summed critic loss and Q over the block, the actor loss."""
+    if len(batches) != spec.policy_delay or len(keys) != spec.policy_delay:
+        raise ValueError(f"update_block takes policy_delay = {spec.policy_delay} batches and keys")
+    c_loss = q = jnp.float32(0.0)
+    for batch, key in zip(batches, keys):
+        state, m = critic_update(spec, state, batch, key)
+        c_loss, q = c_loss + m["critic_loss"], q + m["q_mean"]
+    state, m_a = actor_update(spec, state, batches[-1])
+    return state, {"critic_loss": c_loss, "q_mean": q, "actor_loss": m_a["actor_loss"]}
 
 
 def update_many(
@@ -242,6 +266,6 @@ def update_many(
 
 
 __all__ = [
-    "TD3Hyper", "TD3Spec", "TD3State", "Transition", "act", "as_transition", "from_config", "init",
-    "target_action", "update", "update_many",
+    "TD3Hyper", "TD3Spec", "TD3State", "Transition", "act", "actor_update", "as_transition", "critic_update",
+    "from_config", "init", "q1", "target_action", "update", "update_block", "update_many",
 ]

@@ -1,0 +1,354 @@
+"""Bob's learner against this machine's limit: TD3 updates alone, and one training chunk split into parts.
+
+    python bench/bench_learner.py [--quick] [--part updates|profile|all] [--json PATH]
+    asp-jax bench learner [--quick] ...
+
+(a) ``updates``: the TD3 update phase alone at the thesis's sizes ([256, 256] at batch 64 and 128, as
+    the sparse UR3e configs; [512, 512] at batch 128, as the dense ones), on a buffer of random rows:
+    - ``bare``: ``td3.update_many`` (a ``lax.scan`` of ``td3.update`` on uniform minibatches), one seed on
+      one device: the reference, a plain TD3 loop as any JAX TD3 would write it;
+    - ``program``: the training program's own update phase (``Program._bob_updates``, HER sampling of the
+      UR3e config included) for S seeds under ``vmap``, both of its loops (``block``: the static
+      ``td3.update_block`` loop the UR3e configs use; ``general``: the loop with a traced update count
+      and ``td3.update``'s ``lax.cond`` delay, used for ``train_freq_unit: step`` and sweeps over
+      ``td3.train_freq``), on 1 device and on one host device per seed, with XLA's CPU fusion emitters
+      off (what MJX needs, so what a UR3e program gets) and on.
+    Each row gives updates/s (all seeds) and achieved GFLOP/s, counted from the matmuls of one update
+    (``update_flops``), next to the FP32 matmul peak measured in the same process: one large matmul
+    (1024^3, all cores) and the update's own shape ([batch, hidden] x [hidden, hidden]) back to back.
+(b) ``profile``: one chunk (``train.eval_every`` episodes per seed) of ``configs/ur3e_sparse_her.yaml``
+    and ``configs/ur3e_sparse_asp.yaml`` with their seeds as ``asp-jax train`` lays them out, split into
+    Bob's updates (the full chunk minus the same chunk compiled with ``td3.train_freq=0``), of which
+    minibatch sampling (HER relabelling included) is timed alone, Alice's PPO update (timed alone on
+    an iteration's batch shape), the evaluation (timed alone) and the rollouts with the replay writes
+    (the rest).
+
+Times are medians of ``--repeats`` calls after a warm-up call (minimum in brackets); the machine's load
+average is printed with every figure, since other work on the cores changes them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import statistics
+import sys
+import time
+
+SIZES = [(256, 64), (256, 128), (512, 128)]  # (hidden, batch): Table 7.2 / B.4-B.8, and B.1-B.3
+QUICK_SIZES = [(32, 16)]
+
+
+def load() -> float:
+    return round(os.getloadavg()[0], 2)
+
+
+def timed(fn, args, repeats: int, chain: bool = True):
+    """(median s, min s, last output) per call of ``fn(*args)`` after one warm-up call; the first
+    argument may be donated: it is replaced by the call's first output."""
+    import jax
+
+    out = fn(*args)
+    jax.block_until_ready(out)
+    times = []
+    for _ in range(repeats):
+        args = (out[0], *args[1:]) if chain else args
+        t0 = time.perf_counter()
+        out = fn(*args)
+        jax.block_until_ready(out)
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), min(times), out
+
+
+def update_flops(obs_dim: int, action_dim: int, hidden: int, layers: int, batch: int, policy_delay: int) -> float:
+    """Matmul FLOPs of one TD3 update (2 per multiply-add). A forward pass of the actor costs F_a, of one
+    critic F_c; a backward pass twice its forward. Critic step: target actor + twin target critics + twin
+    critics forward and backward = F_a + 8 F_c. Actor step (every ``policy_delay``-th): actor forward
+    and backward, Q_1 forward and its input gradient = 3 F_a + 2 F_c."""
+    def mlp(n_in, n_out):
+        dims = [n_in] + [hidden] * layers + [n_out]
+        return 2.0 * batch * sum(a * b for a, b in zip(dims[:-1], dims[1:]))
+
+    f_a, f_c = mlp(obs_dim, action_dim), mlp(obs_dim + action_dim, 1)
+    return f_a + 8 * f_c + (3 * f_a + 2 * f_c) / policy_delay
+
+
+def matmul_peak(repeats: int, hidden: int, batch: int, quick: bool) -> dict:
+    """FP32 GFLOP/s of one large square matmul (all cores) and of the update's own layer shape."""
+    import jax
+    import jax.numpy as jnp
+
+    out = {}
+    n = 256 if quick else 1024
+    a = jax.random.normal(jax.random.PRNGKey(0), (n, n))
+    f = jax.jit(lambda x: (x @ a) * 1e-3)
+    med, best, _ = timed(lambda x: (f(x),), (a,), repeats)
+    out["square"] = {"n": n, "gflops": round(2 * n ** 3 / best / 1e9, 1)}
+    reps = 200
+    w = jax.random.normal(jax.random.PRNGKey(1), (hidden, hidden)) / hidden
+    x0 = jax.random.normal(jax.random.PRNGKey(2), (batch, hidden))
+    g = jax.jit(lambda x: (jax.lax.fori_loop(0, reps, lambda i, y: jnp.tanh(y @ w), x),))
+    med, best, _ = timed(g, (x0,), repeats)
+    out["layer"] = {"shape": [batch, hidden, hidden], "gflops": round(2 * batch * hidden * hidden * reps / best / 1e9, 1)}
+    return out
+
+
+# -- (a) the update phase -------------------------------------------------------------------------
+
+
+def ur3e_program(hidden: int, batch: int, seeds: int, quick: bool, traced: bool = False):
+    from asp_jax import config as C
+    from asp_jax.program import Program
+
+    over = {"td3.hidden": hidden, "td3.batch_size": batch, "train.seeds": seeds,
+            "td3.buffer_size": 20_000 if quick else 200_000}
+    cfg = C.load("configs/ur3e_sparse_her.yaml", over)
+    return dataclasses.replace(Program.build(cfg), traced_train_freq=traced)
+
+
+def filled_buffer(prog, key):
+    """A replay buffer full of random rows in the layout of Bob's replay (episodes of 50 steps)."""
+    import jax
+    import jax.numpy as jnp
+
+    from asp_jax import replay
+    from asp_jax.program import bob_example
+
+    ex = bob_example(prog.env)
+    cap = prog.cfg.td3.buffer_size
+    buf = replay.init(cap, ex, check=False)
+    ks = jax.random.split(key, len(ex))
+    rows = {k: jax.random.normal(kk, (cap,) + v.shape).astype(v.dtype) for (k, v), kk in zip(ex.items(), ks)}
+    rows["ep_t"] = (jnp.arange(cap) % 50).astype(jnp.int32)
+    rows["ep_len"] = jnp.full((cap,), 50, jnp.int32)
+    rows["terminal"] = jnp.zeros((cap,), bool)
+    return replay.add(buf, rows, jnp.ones((cap,), bool))
+
+
+def program_updates(prog, devices: int, emitters: bool, repeats: int) -> dict:
+    """Updates/s of ``prog._bob_updates`` for all its seeds, the seed axis over ``devices`` devices."""
+    import jax
+    import jax.numpy as jnp
+
+    from asp_jax import sharding
+    from asp_jax.agents import td3
+
+    S = prog.cfg.train.seeds
+    mesh = sharding.train_mesh(S, 1, devices)
+    lead = sharding.leading_axis_sharding
+    seeds = jnp.arange(S, dtype=jnp.int32)
+
+    def init(seed):
+        key = jax.random.PRNGKey(seed)
+        return td3.init(prog.bob_spec, key), filled_buffer(prog, key)
+
+    init_v = jax.vmap(init)
+    bob, buf = jax.jit(init_v, out_shardings=lead(mesh, jax.eval_shape(init_v, seeds)))(seeds)
+    keys = jax.vmap(jax.random.PRNGKey)(seeds + 100)
+    steps = jnp.full((S,), prog.cfg.train.num_envs * 50, jnp.int32)
+    freq = jnp.full((S,), prog.cfg.td3.train_freq, jnp.float32)
+
+    def phase(b, buffer, key, n_steps, f):
+        b, m = prog._bob_updates(b, buffer, key, n_steps, f)
+        return b, m["td3_updates"]
+
+    fn = jax.vmap(phase)
+    args = (bob, buf, keys, steps, freq)
+    sh = lead(mesh, args)
+    compiled = jax.jit(fn, in_shardings=sh, out_shardings=lead(mesh, jax.eval_shape(fn, *args)),
+                       donate_argnums=0).lower(*args).compile(
+        compiler_options={"xla_cpu_use_fusion_emitters": emitters})
+    med, best, out = timed(compiled, args, repeats)
+    n = int(jnp.sum(out[1]))
+    return {"updates": n, "median_s": med, "min_s": best}
+
+
+def bare_updates(prog, emitters: bool, repeats: int, num_updates: int) -> dict:
+    """``td3.update_many`` for one seed on one device: the plain TD3 loop."""
+    import jax
+
+    from asp_jax.agents import td3
+
+    key = jax.random.PRNGKey(0)
+    bob = jax.tree.map(jax.numpy.copy, td3.init(prog.bob_spec, key))  # targets alias the online params
+    buf = filled_buffer(prog, key)
+    rows = {k: buf.data[k] for k in ("obs", "action", "reward", "next_obs", "terminal")}
+    rows["obs"] = jax.numpy.concatenate([rows["obs"], buf.data["goal"]], -1)
+    rows["next_obs"] = jax.numpy.concatenate([rows["next_obs"], buf.data["goal"]], -1)
+    flat = buf.replace(data=rows)
+    fn = jax.jit(lambda b, bf, k: td3.update_many(prog.bob_spec, b, bf, k, num_updates), donate_argnums=0)
+    compiled = fn.lower(bob, flat, key).compile(compiler_options={"xla_cpu_use_fusion_emitters": emitters})
+    med, best, _ = timed(compiled, (bob, flat, key), repeats)
+    return {"updates": num_updates, "median_s": med, "min_s": best}
+
+
+def part_updates(a, n_devices: int) -> list[dict]:
+    rows = []
+    sizes = QUICK_SIZES if a.quick else [tuple(int(x) for x in v.split("x")) for v in a.sizes.split(",")]
+    seeds = 2 if a.quick else 5
+    for hidden, batch in sizes:
+        one = ur3e_program(hidden, batch, 1, a.quick)
+        sp = one.bob_spec
+        flops = update_flops(sp.obs_dim, sp.action_dim, hidden, sp.layers, batch, sp.policy_delay)
+        peak = matmul_peak(a.repeats, hidden, batch, a.quick)
+        n_static = one.static_updates
+
+        def add(kind, loop, S, devices, emitters, r):
+            ups = r["updates"] / r["median_s"]
+            row = {"hidden": hidden, "batch": batch, "kind": kind, "loop": loop, "seeds": S, "devices": devices,
+                   "fusion_emitters": emitters, "updates_per_s": round(ups, 1),
+                   "updates_per_s_best": round(r["updates"] / r["min_s"], 1),
+                   "gflops": round(ups * flops / 1e9, 1), "mflop_per_update": round(flops / 1e6, 2),
+                   "peak_square_gflops": peak["square"]["gflops"], "peak_layer_gflops": peak["layer"]["gflops"],
+                   "load": load()}
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+
+        emitter_modes = (False,) if a.quick else (False, True)
+        for emitters in emitter_modes:
+            add("bare", "update_many", 1, 1, emitters, bare_updates(one, emitters, a.repeats, n_static))
+        for S in (seeds,) if a.quick else (1, seeds):
+            for traced in (False, True):
+                prog = ur3e_program(hidden, batch, S, a.quick, traced=traced)
+                loop = "general" if traced else "block"
+                for devices in sorted({min(S, n_devices)} if a.quick else {1, min(S, n_devices)}):
+                    for emitters in emitter_modes:
+                        add("program", loop, S, devices, emitters,
+                            program_updates(prog, devices, emitters, a.repeats))
+    return rows
+
+
+# -- (b) one chunk split into parts ---------------------------------------------------------------
+
+
+def chunk_time(cfg, devices: int, repeats: int) -> dict:
+    import jax
+    import numpy as np
+
+    from asp_jax import train
+
+    prog, mesh = train.build_sharded(cfg, devices)
+    seeds = train.place(train.seed_array(cfg), mesh)
+    state = train.init_state(prog, mesh, seeds)
+    compiled, compile_s = train.compile_chunk(prog, state, seeds, mesh)
+    state, out = compiled(state, seeds)  # the first chunk fills the buffer
+    jax.block_until_ready(out)
+    times, updates = [], 0
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        state, out = compiled(state, seeds)
+        jax.block_until_ready(out)
+        times.append(time.perf_counter() - t0)
+        updates = int(np.sum(np.asarray(out["iter"]["td3_updates"])))
+    return {"compile_s": round(compile_s, 1), "median_s": statistics.median(times), "min_s": min(times),
+            "updates": updates, "state": state, "prog": prog, "mesh": mesh, "seeds": seeds}
+
+
+def piece_time(fn, args, mesh, repeats: int, emitters: bool):
+    import jax
+
+    from asp_jax import sharding
+
+    lead = sharding.leading_axis_sharding
+    f = jax.jit(fn, in_shardings=lead(mesh, args), out_shardings=lead(mesh, jax.eval_shape(fn, *args)))
+    compiled = f.lower(*args).compile(compiler_options={"xla_cpu_use_fusion_emitters": emitters})
+    med, _, _ = timed(compiled, args, repeats, chain=False)
+    return med
+
+
+def part_profile(a, n_devices: int) -> list[dict]:
+    import jax
+    import jax.numpy as jnp
+
+    from asp_jax import config as C
+    from asp_jax import train
+    from asp_jax.agents import ppo
+
+    rows = []
+    quick = ["train.num_envs=4", "train.eval_every=8", "td3.max_steps=20", "ppo.max_steps=15", "td3.hidden=32",
+             "ppo.hidden=32", "td3.buffer_size=4000", "td3.batch_size=16", "train.eval_goals=4", "td3.train_freq=4"]
+    for path in ("configs/ur3e_sparse_her.yaml", "configs/ur3e_sparse_asp.yaml"):
+        over = (quick if a.quick else []) + (["train.seeds=2"] if a.quick else [])
+        cfg = C.load(path, over)
+        devices = min(cfg.train.seeds, n_devices)
+        full = chunk_time(cfg, devices, a.repeats)
+        no_upd = chunk_time(cfg.replace(**{"td3.train_freq": 0.0}), devices, a.repeats)
+        prog, mesh, state, seeds = full["prog"], full["mesh"], full["state"], full["seeds"]
+        emitters = train.compiler_options(cfg).get("xla_cpu_use_fusion_emitters", False)
+        n_per_seed = full["updates"] // cfg.train.seeds
+        bs = prog.bob_spec.batch_size
+
+        def sampling(st, key):
+            def body(i, acc):
+                rows = prog._sample(st.buffer, jax.random.fold_in(key, i))
+                return acc + jnp.sum(rows["reward"]) + jnp.sum(rows["obs"][:, 0])
+            return jax.lax.fori_loop(0, n_per_seed, body, jnp.float32(0.0))
+
+        keys = jax.vmap(jax.random.PRNGKey)(jnp.arange(cfg.train.seeds))
+        t_sample = piece_time(jax.vmap(sampling), (state, keys), mesh, a.repeats, emitters)
+        t_eval = piece_time(jax.vmap(lambda st, s: prog.evaluate(st, s, st.evaluations)), (state, seeds), mesh,
+                            a.repeats, emitters)
+        t_ppo = 0.0
+        if prog.alice_spec is not None:
+            B, T = prog.num_envs, cfg.ppo.max_steps
+            od, ad = prog.alice_spec.obs_dim, prog.alice_spec.action_dim
+            iters = prog.iterations_per_chunk
+
+            def ppo_chunk(st, key):
+                alice = jax.tree.map(lambda x: x[0], st.alice)
+                z = jnp.zeros((B, T), jnp.float32)
+                batch = ppo.Rollout(obs=jax.random.normal(key, (B, T, od)), action=jnp.zeros((B, T, ad)),
+                                    log_prob=z, value=z, reward=z.at[:, -1].set(1.0),
+                                    terminal=jnp.zeros((B, T), bool).at[:, -1].set(True),
+                                    mask=jnp.ones((B, T), bool), bootstrap_value=z)
+                def body(i, al):
+                    return ppo.update(prog.alice_spec, al, batch, jax.random.fold_in(key, i))[0]
+                return jax.lax.fori_loop(0, iters, body, alice)
+
+            t_ppo = piece_time(jax.vmap(ppo_chunk), (state, keys), mesh, a.repeats, emitters)
+        t_full, t_no = full["median_s"], no_upd["median_s"]
+        t_upd = t_full - t_no
+        row = {"config": path, "seeds": cfg.train.seeds, "devices": devices, "episodes_per_chunk": cfg.train.eval_every,
+               "chunk_s": round(t_full, 2), "chunk_s_best": round(full["min_s"], 2),
+               "chunk_without_bob_updates_s": round(t_no, 2),
+               "bob_updates_s": round(t_upd - t_sample, 2), "sampling_s": round(t_sample, 2),
+               "alice_ppo_s": round(t_ppo, 2), "evaluation_s": round(t_eval, 2),
+               "rollouts_and_replay_writes_s": round(t_no - t_ppo - t_eval, 2),
+               "bob_updates": full["updates"], "program_updates_per_s": round(full["updates"] / t_full, 1),
+               "compile_s": full["compile_s"], "fusion_emitters": emitters, "load": load()}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    return rows
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--part", choices=("updates", "profile", "all"), default="all")
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--sizes", default=",".join(f"{h}x{b}" for h, b in SIZES), help="HIDDENxBATCH,... for --part updates")
+    p.add_argument("--devices", type=int, default=5, help="host devices (the program's one-per-seed layout)")
+    p.add_argument("--json", help="write the rows to this file")
+    p.add_argument("--quick", action="store_true", help="tiny sizes, 2 seeds, 1 repeat: a smoke run")
+    a = p.parse_args(argv)
+    if a.quick:
+        a.repeats, a.devices = 1, 2
+    from asp_jax import sharding
+
+    sharding.set_host_devices(a.devices)  # before jax starts its CPU backend
+    import jax
+
+    out = {"argv": sys.argv[1:], "devices": [str(d) for d in jax.devices()], "cpu_count": os.cpu_count()}
+    if a.part in ("updates", "all"):
+        out["updates"] = part_updates(a, a.devices)
+    if a.part in ("profile", "all"):
+        out["profile"] = part_profile(a, a.devices)
+    if a.json:
+        from asp_jax.files import atomic_write_json
+
+        atomic_write_json(a.json, out)
+
+
+if __name__ == "__main__":
+    main()
