@@ -54,8 +54,8 @@ for _p in (BENCH, ROOT):
         sys.path.insert(0, _p)
 
 PARTS = ("a_env", "b_program", "c_sweep", "d_fast", "e_correctness")
-# Seconds per part on the GPU (sum 445 s, + ~20 s for gpu.sh's wheels and checks: <= 8 min; bench/GPU.md).
-BUDGETS = {"a_env": 110, "b_program": 145, "c_sweep": 50, "d_fast": 70, "e_correctness": 70}
+# Seconds per part on the GPU (sum 450 s, + ~20 s for gpu.sh's wheels and checks: <= 8 min; bench/GPU.md).
+BUDGETS = {"a_env": 120, "b_program": 140, "c_sweep": 40, "d_fast": 60, "e_correctness": 90}
 QUICK_BUDGETS = {p: 120 for p in PARTS}  # guards only: --quick takes seconds per part
 GRACE_S = 10  # a part's process is killed this long after its budget (it stops itself before)
 PACKAGES = ["jax", "jaxlib", "jax-cuda13-plugin", "jax-cuda12-plugin", "mujoco", "mujoco-mjx", "brax", "flax",
@@ -639,6 +639,23 @@ def _targets(parts: dict, quick: bool = False) -> dict:
     return t
 
 
+NO_EMITTER_OPTION = "BENCH_GPU_NO_EMITTER_OPTION"
+
+
+def _emitter_option_known(env: dict) -> bool:
+    """Whether this jaxlib knows XLA's ``xla_cpu_use_fusion_emitters``. asp_jax sets it in XLA_FLAGS
+    (``_runtime.py``) and per CPU program (``train.compiler_options``); jaxlib 0.11.2, the GPU image's, no
+    longer has it: XLA aborts at start ("Unknown flag in XLA_FLAGS") and a CPU compile fails ("No such compile
+    option"). Probed in a subprocess, since the abort kills the process."""
+    flags = (env.get("XLA_FLAGS", "") + " --xla_cpu_use_fusion_emitters=false").strip()
+    try:
+        r = subprocess.run([sys.executable, "-c", "import jax; jax.devices()"], capture_output=True, timeout=120,
+                           env=dict(env, JAX_PLATFORMS="cpu", XLA_FLAGS=flags))
+        return r.returncode == 0
+    except subprocess.TimeoutExpired:
+        return True
+
+
 def run_part(name: str, budget: float, args, tmp: str, env: dict) -> dict:
     path = os.path.join(tmp, f"{name}.json")
     cmd = [sys.executable, os.path.abspath(__file__), "--run-part", name, "--part-out", path, "--budget", str(budget),
@@ -708,6 +725,11 @@ def main(argv=None) -> int:
         # asp_jax first: it sets XLA_FLAGS (CPU fusion emitters off, as every asp_jax program runs) and the
         # compilation cache before jax starts a backend; after that it is too late (_runtime.py).
         import asp_jax  # noqa: F401
+
+        if os.environ.get(NO_EMITTER_OPTION) == "1":
+            from asp_jax import train
+
+            train.compiler_options = lambda cfg: {}  # see _emitter_option_known
     if a.c_worker:
         c_worker([int(b) for b in a.batches.split(",")], a.steps, a.min_time, a.threads or os.cpu_count(), a.part_out)
         return 0
@@ -741,6 +763,16 @@ def main(argv=None) -> int:
         env.setdefault("JAX_COMPILATION_CACHE_DIR", os.path.join(tmp, "jaxcache"))
     else:
         env["JAX_COMPILATION_CACHE_DIR"] = ""
+    workarounds = []
+    if os.environ.get("ASP_JAX_FUSION_EMITTERS") != "1" and not _emitter_option_known(env):
+        # Without the flag XLA keeps its default (fusion emitters on); whether MJX on the CPU is then still
+        # ~100x slower with them on this jaxlib is part of what a_env's C comparison and e's CPU run show.
+        env["ASP_JAX_FUSION_EMITTERS"] = "1"
+        env[NO_EMITTER_OPTION] = "1"
+        workarounds.append("this jaxlib has no xla_cpu_use_fusion_emitters option (asp_jax/_runtime.py and "
+                           "train.compiler_options set it: XLA aborts): the parts ran with "
+                           "ASP_JAX_FUSION_EMITTERS=1 and train.compiler_options -> {}")
+        print(f"bench_gpu: {workarounds[-1]}", flush=True)
     budgets = {n: (QUICK_BUDGETS if a.quick else BUDGETS)[n] * a.budget_scale for n in names}
     t0 = time.perf_counter()
     doc = {"schema": "asp_jax bench_gpu 1", "issue": 19, "quick": a.quick, "argv": sys.argv[1:] if argv is None
@@ -748,7 +780,7 @@ def main(argv=None) -> int:
            "info": {"host": socket.gethostname(), "python": platform.python_version(), "machine": platform.machine(),
                     "cpu_count": os.cpu_count(), "loadavg_start": os.getloadavg(), "nvidia_smi": _nvidia_smi(),
                     "versions": _versions(), "jax_platforms_env": os.environ.get("JAX_PLATFORMS"),
-                    "compilation_cache": env["JAX_COMPILATION_CACHE_DIR"] or None},
+                    "compilation_cache": env["JAX_COMPILATION_CACHE_DIR"] or None, "workarounds": workarounds},
            "sizes": {k: v for k, v in (QUICK if a.quick else FULL).items() if k not in ("program_config",
                                                                                          "check_config")}
            | {"program_config": _cfg_label((QUICK if a.quick else FULL)["program_config"]),

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 19: every GPU measurement in one command (bench/bench_gpu.py; what it measures: bench/GPU.md).
-# Stops by itself in <= ~8 min on an H100-class GPU (the parts' budgets sum to 445 s, + ~20 s for the
+# Stops by itself in <= ~8 min on an H100-class GPU (the parts' budgets sum to 450 s, + ~20 s for the
 # wheels), writes ONE JSON: $OUT/bench_gpu.json (or --json PATH), rewritten after each part so that a kill
 # keeps what was done; its console output also goes to $OUT/bench_gpu.log.
 #

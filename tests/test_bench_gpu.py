@@ -112,3 +112,35 @@ def test_a_part_past_its_budget_is_killed_and_marked(tmp_path):
     assert b["hit_budget"] is True and b["status"] in ("killed", "partial"), b
     assert b["wall_s"] < 60
     assert parts["d_fast"]["status"] == "skipped"  # ran after b was stopped
+
+
+def _module():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_gpu", SCRIPT)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_diff_and_targets_by_hand():
+    g = _module()
+    nan = float("nan")
+    d = g._diff([[1.0, nan], [0.5, 2.0]], [[1.5, nan], [0.5, nan]])
+    assert d["per_chunk"] == [0.5, None] and d["max_abs"] is None  # NaN on one side only: inf, written as null
+    assert g._diff([[nan]], [[nan]])["max_abs"] == 0.0
+    parts = {
+        "a_env": {"result": {"summary": {"fast": {"best_env_steps_per_s": 2e6, "at_B": 65536},
+                                         "mjx": {"best_env_steps_per_s": 5e5, "at_B": 65536}}}},
+        "b_program": {"result": {"rows": [{"seeds": 5, "projected_full_run_s": 700.0}, {"seeds": 100}],
+                                 "cost_ratio": {"seeds": [5, 100], "chunk_cost_ratio": 4.0}}},
+        "d_fast": {"result": {"run": {"time_to_threshold_s": 42.0, "reached": True}}},
+    }
+    t = g._targets(parts)
+    assert t["env_steps_per_s_ge_1e6"] == {"value": 2e6, "met": True}
+    assert t["full_config_5_seeds_le_600_s"]["met"] is False
+    assert t["seeds_100_le_10x_seeds_5"] == {"value": 4.0, "met": True}
+    assert t["fast_config_to_0.8_le_60_s"] == {"value": 42.0, "met": True}
+    parts["d_fast"]["result"]["run"] = {"time_to_threshold_s": None, "reached": False}
+    assert g._targets(parts)["fast_config_to_0.8_le_60_s"]["met"] is False  # ran, never reached 0.8
+    assert all(v["met"] is None for k, v in g._targets(parts, quick=True).items() if k != "note")
