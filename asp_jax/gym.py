@@ -3,7 +3,7 @@
 - :class:`UR3eReachEnv`: the UR3e task of :mod:`asp_jax.envs.ur3e` stepped with MuJoCo's C API
   (``mujoco.MjModel``/``MjData`` on the same ``models/ur3e.xml``, ``N_FRAMES`` = 10 ``mj_step`` per
   decision). Everything task-related (joint ranges, action scaling, observation layout, goal samplers,
-  rewards, success radius) comes from :mod:`asp_jax.envs.ur3e_task`, which the MJX env uses too, so the
+  rewards, success radius) comes from :mod:`asp_jax.envs.ur3e.task`, which the MJX env uses too, so the
   two cannot drift apart. ``tests/test_gym.py`` checks that both give the same trajectory (MuJoCo C
   computes in float64, MJX in float32; the measured gap and the tolerance are stated there).
 - :class:`PointMassEnv`: the point mass of :mod:`asp_jax.envs.pointmass` in numpy (N = 1 or 2).
@@ -34,7 +34,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from asp_jax.envs import ur3e_task as task
+from asp_jax.envs.ur3e import task
 
 UR3E_MAX_EPISODE_STEPS = 150
 POINTMASS_MAX_EPISODE_STEPS = 100

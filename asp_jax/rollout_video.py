@@ -68,7 +68,7 @@ def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, 
 
 def render_run(run_dir: Path, out: Path, episodes: int = 4, seed: int | None = None, fps: int = 10) -> Path:
     from asp_jax import render
-    from asp_jax.envs import ur3e_task
+    from asp_jax.envs.ur3e import task as ur3e_task
 
     eps, _ = collect_episodes(Path(run_dir), episodes, seed)
     try:

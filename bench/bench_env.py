@@ -60,9 +60,9 @@ from mujoco import rollout  # noqa: E402
 
 import asp_jax  # noqa: E402,F401  (sets XLA_FLAGS before jax initialises)
 from asp_jax import _runtime  # noqa: E402
-from asp_jax.envs import ur3e_task as task  # noqa: E402
-from asp_jax.envs.ur3e import PHYSICS, UR3e, ik_distance  # noqa: E402
+from asp_jax.envs.ur3e import PHYSICS, UR3e, task  # noqa: E402
 from asp_jax.sharding import batch_mesh, shard_batch  # noqa: E402
+from tests._ik import ik_distance  # noqa: E402  (repository root is on sys.path)
 
 # B = 4096 hung (all threads in futex wait, no CPU use) when MuJoCo C's rollout ran after JAX had
 # started in the same process; C alone at 4096 was fine. Cause not isolated: pass --batch 4096 to try.

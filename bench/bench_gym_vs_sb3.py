@@ -99,8 +99,7 @@ def throughput(batches, steps: int, min_time: float, gym_steps: int, vec_n: int,
     import bench_env  # the MJX and mujoco.rollout measurements of bench/bench_env.py
     import mujoco
 
-    from asp_jax.envs import ur3e_task as task
-    from asp_jax.envs.ur3e import UR3e
+    from asp_jax.envs.ur3e import UR3e, task
 
     g = bench_gym(gym_steps)
     v = bench_vec(vec_n, gym_steps)
@@ -203,7 +202,7 @@ def worker_sb3(out: Path, budget: float, seed: int = 0, torch_threads: int | Non
     from stable_baselines3.common.noise import NormalActionNoise
 
     import asp_jax.gym as G
-    from asp_jax.envs import ur3e_task as task
+    from asp_jax.envs.ur3e import task
 
     if torch_threads:
         torch.set_num_threads(torch_threads)

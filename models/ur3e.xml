@@ -13,7 +13,7 @@ sideways along -x. Positive shoulder/elbow angles tilt the arm towards +y, so th
   wrist2_joint  axis +z at home, through wrist1 axis [-180, 0]    (-90: tool points to +y)
   wrist3_joint  axis -x at home, d5 above wrist1     held at 0     (range +-360 for completeness)
 Joints are unlimited in the physics (limited="false": no constraint rows, nothing for the solver
-to do); the ranges are enforced on the targets by the env (asp_jax/envs/ur3e_task.py) and checked
+to do); the ranges are enforced on the targets by the env (asp_jax/envs/ur3e/task.py) and checked
 against jnt_range below by tests/test_ur3e.py.
 
 Kinematics (UR3e DH, metres): d1 = 0.15185 (shoulder height), a2 = 0.24355 (shoulder-elbow axes),
@@ -33,7 +33,7 @@ limit) while MJX keeps it (mjx deriv_smooth_vel ignores forcerange), and every +
 asks base/shoulder for ~270-340 Nm, so the two simulators diverged (0.027 rad / 0.017 m after 100
 decisions). Neither C nor MJX looks at the joint actuatorfrcrange in the derivative, so both now
 integrate (M + dt kv) qacc = clamped force - bias the same way and agree to float32 rounding
-(tests/test_gym.py, asp_jax/envs/ur3e.py ChainDynamics does the same). The torque applied to the joint
+(tests/test_gym.py, asp_jax/envs/ur3e/chain.py ChainDynamics does the same). The torque applied to the joint
 never exceeds the limits; actuator_force reports the unclamped servo command. (Moving kv into joint
 damping does not work here: a passive damper is not clamped, caps the speed at limit/damping, and
 the best grid point for the base still left 9 % residual with 3 % overshoot after 0.1 s.) Gravity is compensated (body gravcomp = 1), as

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 import asp_jax.gym as G
-from asp_jax.envs import ur3e_task as task
+from asp_jax.envs.ur3e import task
 
 T = 50
 FLOAT_TOL = {"q": 2e-5, "qd": 2e-4, "ee": 5e-6}

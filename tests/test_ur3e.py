@@ -11,8 +11,8 @@ import pytest
 
 import asp_jax  # noqa: F401  (XLA flags before jax initialises)
 from asp_jax.envs import make
-from asp_jax.envs import ur3e_task as task
-from asp_jax.envs.ur3e import UR3e, ik_distance, load_mj_model
+from asp_jax.envs.ur3e import UR3e, load_mj_model, task
+from tests._ik import ik_distance
 
 D1, A2, A3, D4, D5, D6 = 0.15185, 0.24355, 0.2132, 0.13105, 0.08535, 0.0921
 # Our joint angles are UR's DH angles minus these offsets (home = arm straight up, base turned to face +y).
@@ -344,7 +344,7 @@ def test_fast_physics_matches_mjx(env, fns):
 
 
 def test_fast_substep_computes_each_joint_cosine_once(env):
-    """Guards the optimisation in ``ur3e._through_memory``: XLA's CPU fusion recomputed the joint cosines in
+    """Guards the optimisation in ``chain._through_memory``: XLA's CPU fusion recomputed the joint cosines in
     every fusion of a batched substep (252 ``cosine`` ops in the optimised HLO for 6 hinges; ~2x slower).
     The substep's traced program and its compiled HLO must hold about the same number."""
     ch = env._chain
@@ -359,6 +359,166 @@ def test_fast_substep_computes_each_joint_cosine_once(env):
     traced = lowered.as_text().count("cosine")
     compiled = lowered.compile().as_text().count("cosine(")
     assert 0 < compiled <= 2 * traced, (traced, compiled)
+
+
+def test_chain_substep_matches_mjx_step(mj, env):
+    """One ``ChainDynamics`` substep vs one ``mjx.step`` from 16 random states of the whole tree (the 6 arm
+    hinges, the two finger slides on a shared parent), velocities up to ~3 rad/s and targets up to 0.2 rad
+    off, so the joints' torque clamps bind on 70 % of the joint-states. Measured max |diff| (CPU, float32):
+    qpos 3.7e-9 rad, qvel 3.0e-6 rad/s (|qvel| after the step up to 3.2 rad/s; MuJoCo C in float64 is
+    1.6e-6 rad/s from either). Tolerances: qpos 1e-6 rad (4 float32 ulps at 3 rad), qvel 3e-5 rad/s."""
+    from mujoco import mjx
+
+    m = mjx.put_model(mj)
+    rng = np.random.default_rng(2)
+    B = 16
+    q = np.zeros((B, mj.nq), np.float32)
+    q[:, :5] = rng.uniform(task.JOINT_LOW, task.JOINT_HIGH, (B, 5))
+    q[:, 5] = rng.uniform(-np.pi, np.pi, B)
+    q[:, 6:] = rng.uniform(0.0, task.FINGER_STROKE, (B, 2))
+    v = rng.uniform(-3.0, 3.0, (B, mj.nv)).astype(np.float32)
+    ctrl = (q + rng.uniform(-0.2, 0.2, (B, mj.nu))).astype(np.float32)
+    kp = mj.actuator_gainprm[:, 0]
+    assert np.mean(np.abs(kp * (ctrl - q)) > mj.jnt_actfrcrange[:, 1]) > 0.5  # clamps bind
+
+    def by_mjx(q, v, c):
+        d = mjx.step(m, mjx.make_data(m).replace(qpos=q, qvel=v, ctrl=c))
+        return d.qpos, d.qvel
+
+    def by_chain(q, v, c):
+        q1, v1 = env._chain.step(tuple(q), tuple(v), tuple(c))
+        return jnp.stack(q1), jnp.stack(v1)
+
+    args = tuple(jnp.asarray(x) for x in (q, v, ctrl))
+    (qm, vm), (qc, vc) = jax.jit(jax.vmap(by_mjx))(*args), jax.jit(jax.vmap(by_chain))(*args)
+    assert float(jnp.max(jnp.abs(vm - v))) > 1.0  # the step really accelerates the joints
+    np.testing.assert_allclose(qc, qm, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(vc, vm, rtol=0, atol=3e-5)
+
+
+def _edited(edit):
+    """``models/ur3e.xml`` compiled after ``edit(spec)``: one assumption of ChainDynamics broken."""
+    spec = mujoco.MjSpec.from_file(str(task.model_path()))
+    edit(spec)
+    return spec.compile()
+
+
+def _enable_constraints(spec):
+    D = mujoco.mjtDisableBit
+    spec.option.disableflags &= ~(D.mjDSBL_CONSTRAINT | D.mjDSBL_CONTACT | D.mjDSBL_LIMIT)
+
+
+def _contact_geom(spec):
+    _enable_constraints(spec)
+    spec.geoms[2].contype = spec.geoms[2].conaffinity = 1
+
+
+def _contact_pair(spec):
+    _enable_constraints(spec)
+    spec.add_pair(geomname1=spec.geoms[0].name, geomname2=spec.geoms[1].name)
+
+
+def _joint_limit(spec):
+    _enable_constraints(spec)
+    spec.joint("elbow_joint").limited = mujoco.mjtLimited.mjLIMITED_TRUE
+
+
+def _free_body(spec):
+    spec.worldbody.add_body(name="box", pos=[1, 0, 0], mass=1, inertia=[0.1] * 3).add_freejoint()
+
+
+def _welded_body(spec):
+    spec.body("wrist3_link").add_body(name="tool", mass=0.1, inertia=[0.01] * 3)
+
+
+def _second_joint(spec):
+    spec.body("wrist3_link").add_joint(name="extra", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0])
+
+
+def _ball_joint(spec):
+    spec.joint("wrist3_joint").type = mujoco.mjtJoint.mjJNT_BALL
+
+
+def _tendon(spec):
+    spec.add_tendon(name="t").wrap_joint("base_joint", 1.0)
+
+
+def _equality(spec):
+    spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, objtype=mujoco.mjtObj.mjOBJ_JOINT,
+                      name1="left_finger_joint", name2="right_finger_joint")
+
+
+def _sensor(spec):
+    spec.add_sensor(type=mujoco.mjtSensor.mjSENS_JOINTPOS, objtype=mujoco.mjtObj.mjOBJ_JOINT, objname="base_joint")
+
+
+def _set(path, value):
+    """An edit that sets ``spec.<path>`` (e.g. ``option.integrator``, ``joint:base_joint.stiffness``)."""
+    def edit(spec):
+        head, attr = path.rsplit(".", 1)
+        kind, _, name = head.partition(":")
+        obj = getattr(spec, kind) if not name else getattr(spec, kind)(name)
+        setattr(obj, attr, value)
+    return edit
+
+
+def _disable(bit):
+    def edit(spec):
+        spec.option.disableflags |= bit
+    return edit
+
+
+def _actuator(attr, value):
+    def edit(spec):
+        setattr(spec.actuators[1], attr, value)
+    return edit
+
+
+REFUSED = {
+    "euler integrator": (_set("option.integrator", mujoco.mjtIntegrator.mjINT_EULER), "must be implicitfast"),
+    "free joint": (_free_body, "only hinge and slide joints"),
+    "ball joint": (_ball_joint, "only hinge and slide joints"),
+    "welded body": (_welded_body, "exactly one joint"),
+    "two joints on a body": (_second_joint, "exactly one joint"),
+    "contacts between geoms": (_contact_geom, "no contacts"),
+    "explicit contact pair": (_contact_pair, "no contacts"),
+    "joint limit": (_joint_limit, "no joint limits"),
+    "tendon": (_tendon, "no tendons"),
+    "equality": (_equality, "no equality constraints"),
+    "sensor": (_sensor, "no sensors"),
+    "spring": (_set("joint:elbow_joint.stiffness", [5.0, 0.0, 0.0]), "no joint springs"),
+    "friction loss": (_set("joint:elbow_joint.frictionloss", 0.1), "no friction loss"),
+    "actuator dynamics": (_actuator("dyntype", mujoco.mjtDyn.mjDYN_FILTER), "without dynamics"),
+    "motor (no bias)": (_actuator("biastype", mujoco.mjtBias.mjBIAS_NONE), "fixed-gain, affine-bias"),
+    "actuation disabled": (_disable(mujoco.mjtDisableBit.mjDSBL_ACTUATION), "actuation must be enabled"),
+    "gravity not compensated": (_set("body:forearm_link.gravcomp", 0.0), "gravity must be off or fully"),
+    "wind": (_set("option.wind", [1.0, 0.0, 0.0]), "no fluid forces"),
+}
+
+
+@pytest.mark.parametrize("case", list(REFUSED))
+def test_chain_dynamics_refuses_models_outside_its_assumptions(case):
+    """Each edit of the (accepted) UR3e model breaks one assumption; the refusal is one line naming it."""
+    from asp_jax.envs.ur3e import ChainDynamics
+
+    ChainDynamics(load_mj_model())  # the unedited model is accepted
+    edit, message = REFUSED[case]
+    with pytest.raises(ValueError, match=message) as e:
+        ChainDynamics(_edited(edit))
+    assert "\n" not in str(e.value) and str(e.value).startswith("ChainDynamics does not cover this model: ")
+
+
+def test_chain_dynamics_accepts_gravity_off():
+    """Gravity off needs no gravcomp: the forearm without gravcomp is then accepted."""
+    from asp_jax.envs.ur3e import ChainDynamics
+
+    def edit(spec):
+        spec.body("forearm_link").gravcomp = 0.0
+        spec.option.gravity = [0.0, 0.0, 0.0]
+
+    ChainDynamics(_edited(edit))
+    ChainDynamics(_edited(lambda spec: (_set("body:forearm_link.gravcomp", 0.0)(spec),
+                                        _disable(mujoco.mjtDisableBit.mjDSBL_GRAVITY)(spec))))
 
 
 def _device_put_replicated(x, devices):

@@ -1,11 +1,12 @@
 """The UR3e motion-planning task, independent of the simulator (thesis §4.1.3, SPEC §1a).
 
-One definition shared by the MJX env (``asp_jax.envs.ur3e``) and a MuJoCo-C/Gymnasium env, so the two
-cannot drift apart: joint ranges (Table 4.1), action scaling (eq. 4.2, ±3° per decision), the 16-D
-observation layout (eq. 4.1), the goal samplers (eq. 4.3 and uniform-in-volume) and the rewards (eq. 4.5,
-with its sign fixed). Every function works on numpy arrays and on jax arrays (also under ``jit``/
-``vmap``): it picks ``numpy`` or ``jax.numpy`` from its inputs. Samplers take uniform variates
-``u in [0, 1)^k`` rather than a key or a generator, so each simulator draws them its own way.
+One definition shared by the MJX env (``asp_jax.envs.ur3e.env``) and the MuJoCo-C/Gymnasium env
+(``asp_jax.gym``), so the two cannot drift apart: joint ranges (Table 4.1), action scaling (eq. 4.2, ±3°
+per decision), the 16-D observation layout (eq. 4.1), the goal samplers (eq. 4.3 and uniform-in-volume)
+and the rewards (eq. 4.5, with its sign fixed). Every function works on numpy arrays and on jax arrays
+(also under ``jit``/``vmap``): it picks ``numpy`` or ``jax.numpy`` from its inputs. Samplers take
+uniform variates ``u in [0, 1)^k`` rather than a key or a generator, so each simulator draws them its own
+way.
 
 Frames (see ``models/ur3e.xml``): z up, the table is z = 0 through the base, the front of the robot is
 the +y half-space. Home (all joints 0) is the arm pointing straight up.
@@ -188,7 +189,7 @@ def model_path() -> Path:
     candidates = []
     if os.environ.get("ASP_JAX_UR3E_XML"):
         candidates.append(Path(os.environ["ASP_JAX_UR3E_XML"]))
-    candidates += [here.parents[1] / "models" / "ur3e.xml", here.parents[2] / "models" / "ur3e.xml"]
+    candidates += [here.parents[2] / "models" / "ur3e.xml", here.parents[3] / "models" / "ur3e.xml"]
     for c in candidates:
         if c.is_file():
             return c

@@ -1,34 +1,12 @@
-"""UR3e motion planning in MJX (thesis §4.1.3, SPEC §1a): a Brax ``PipelineEnv`` plus the goal protocol.
+"""MuJoCo's ``implicitfast`` step for a chain of servo-driven joints, as scalar JAX arithmetic (the UR3e
+env's ``physics="fast"``, ``asp_jax.envs.ur3e.env``).
 
-The task (ranges, action scale, observation layout, goal samplers, rewards) lives in
-:mod:`asp_jax.envs.ur3e_task`; this module only drives ``models/ur3e.xml`` through MJX. One decision =
-``N_FRAMES`` (10) physics steps of 0.01 s with the PD targets fixed: target = current angle + 3°·a,
-clipped to Table 4.1; wrist3 and the fingers keep their reset targets.
-
-Physics (``physics=``): ``"fast"`` (default) runs the first 9 of the 10 substeps with
-:class:`ChainDynamics` (MuJoCo's ``implicitfast`` step for this model as scalar JAX arithmetic, ~5x cheaper
-than ``mjx.step`` on CPU under ``vmap``) and the 10th with ``mjx.step``, so ``pipeline_state`` is a complete
-MJX/Brax state exactly as before; ``"mjx"`` runs all 10 with ``mjx.step`` (Brax's ``pipeline_step``). The two
-agree to float32 rounding (50 decisions, 64 envs: |Δqpos| ≤ 2e-6 rad, |Δee| ≤ 7e-7 m;
-``bench/bench_env.py --check``; ``tests/test_ur3e.py`` checks a shorter batched rollout). ``ChainDynamics``
-refuses models outside its assumptions (one hinge/slide joint per body, servo actuators, no
-contacts/constraints/tendons, gravity off or fully gravcomp'ed). Both also match MuJoCo C's ``mj_step``
-(``asp_jax.gym``, ``tests/test_gym.py``) because the model clamps torques with the joints'
-``actuatorfrcrange``, which C and MJX treat alike, not with actuator ``forcerange`` (see
-``models/ur3e.xml``).
-
-The MJX model is held by the env (``self.sys``) and closed over by ``reset``/``step``, never passed as a
-jitted argument: XLA then sees the model as constants. On CPU, keep XLA's fusion emitters off
-(``asp_jax._runtime`` does so on ``import asp_jax``): with them MJX under ``vmap`` is ~100x slower
-(``bench/bench_env.py``).
-
-NaN handling: a non-finite action is zeroed and clipped (``sanitize_action``) and the state flagged done;
-a step whose physics turns non-finite keeps the previous (finite) physics state and observation and is
-flagged done, so NaNs never reach ``obs``, ``reward`` or the replay buffer.
-
-``State.done`` is float32 (1.0 = terminated), Brax's convention: its wrappers (EpisodeWrapper,
-AutoResetWrapper) and trainers mix it with float arrays and fail on a bool. Use ``info["success"] |
-info["nan"]`` (bools) or ``done.astype(bool)`` where a mask is needed.
+:class:`ChainDynamics` computes one physics step of ``models/ur3e.xml`` as MJX computes it (forward
+kinematics, composite mass matrix, Newton-Euler bias forces, clamped servo forces, an unrolled Cholesky
+solve), with every quantity a scalar: under ``vmap`` each becomes a [B] vector, ~5x cheaper than
+``mjx.step`` on CPU. It refuses, in ``__init__``, any model outside the assumptions it makes (listed in
+``ChainDynamics._check``). ``tests/test_ur3e.py`` checks one substep against ``mjx.step`` from random
+states and each refusal; ``bench/bench_env.py --check`` compares whole rollouts.
 """
 
 from __future__ import annotations
@@ -37,19 +15,6 @@ import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
-from brax.envs import register_environment
-from brax.envs.base import PipelineEnv
-from brax.io import mjcf
-
-from asp_jax.envs import ur3e_task as task
-from asp_jax.envs.base import State, sanitize_action
-
-PHYSICS = ("fast", "mjx")
-
-
-def load_mj_model(path=None) -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(path or task.model_path()))
-
 
 # -- fast physics: MuJoCo's smooth dynamics for this model, written as scalar arithmetic ----------------
 # Under ``vmap`` every scalar becomes a [B] vector, so XLA fuses each substep into a few elementwise loops
@@ -166,7 +131,8 @@ def _axis_rot(axis, c, s):
 
 class ChainDynamics:
     """One ``implicitfast`` physics step of a MuJoCo model that is a tree of single hinge/slide joints driven
-    by joint position/velocity servos (``models/ur3e.xml``), computed as MJX computes it: forward
+    by joint position/velocity servos (``models/ur3e.xml``; branches are fine, its two fingers share a
+    parent), computed as MJX computes it: forward
     kinematics, composite mass matrix (plus armature) and bias forces (Newton-Euler on each body with
     ``J̇ q̇`` from a ``jvp``), servo forces (ctrl clamped to ctrlrange, force to forcerange, the summed
     joint force ``qfrc_actuator`` to the joint's actuatorfrcrange), then
@@ -231,28 +197,39 @@ class ChainDynamics:
 
     @staticmethod
     def _check(mj):
+        """Raises ``ValueError`` naming each assumption ``mj`` breaks (one clause per assumption)."""
         D = mujoco.mjtDisableBit
-        bad = []
-        if mj.opt.integrator != mujoco.mjtIntegrator.mjINT_IMPLICITFAST:
-            bad.append("integrator must be implicitfast")
-        if mj.na or mj.ntendon or mj.neq or mj.nmocap or mj.nsensor:
-            bad.append("no activations, tendons, equalities, mocap bodies or sensors")
-        if not (mj.opt.disableflags & D.mjDSBL_CONSTRAINT) and (np.any(mj.jnt_limited) or np.any(mj.geom_contype)):
-            bad.append("no constraints")
-        if any(mj.body_jntnum[1:] != 1) or np.any((mj.jnt_type != 2) & (mj.jnt_type != 3)):
-            bad.append("exactly one hinge or slide joint per body")
-        if np.any(mj.jnt_stiffness) or np.any(mj.dof_frictionloss):
-            bad.append("no joint springs or friction loss")
-        if np.any(mj.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT) or np.any(mj.actuator_dyntype):
-            bad.append("joint-transmission actuators without dynamics")
-        if np.any(mj.actuator_gaintype != mujoco.mjtGain.mjGAIN_FIXED) or np.any(
-                mj.actuator_biastype != mujoco.mjtBias.mjBIAS_AFFINE):
-            bad.append("fixed-gain, affine-bias (position/velocity servo) actuators")
-        gravity_on = not (mj.opt.disableflags & D.mjDSBL_GRAVITY) and np.any(mj.opt.gravity)
-        if gravity_on and (np.any(mj.body_gravcomp[1:] != 1) or np.any(mj.jnt_actgravcomp)):
-            bad.append("gravity off or fully compensated (gravcomp = 1 on every body, passive)")
-        if mj.opt.density or mj.opt.viscosity or np.any(mj.opt.wind):
-            bad.append("no fluid forces")
+        off = lambda bit: bool(mj.opt.disableflags & bit)  # noqa: E731
+        contacts = not (off(D.mjDSBL_CONSTRAINT) or off(D.mjDSBL_CONTACT))
+        limits = not (off(D.mjDSBL_CONSTRAINT) or off(D.mjDSBL_LIMIT))
+        gravity = not off(D.mjDSBL_GRAVITY) and bool(np.any(mj.opt.gravity))
+        rules = (
+            (mj.opt.integrator != mujoco.mjtIntegrator.mjINT_IMPLICITFAST, "the integrator must be implicitfast"),
+            (np.any(mj.body_jntnum[1:] != 1), "every body needs exactly one joint (no welded or multi-joint bodies)"),
+            (np.any((mj.jnt_type != mujoco.mjtJoint.mjJNT_HINGE) & (mj.jnt_type != mujoco.mjtJoint.mjJNT_SLIDE)),
+             "only hinge and slide joints (no free or ball joints)"),
+            (contacts and (mj.npair > 0 or np.any(mj.geom_contype)),
+             "no contacts (disable them, or give every geom contype 0 and no contact pairs)"),
+            (limits and np.any(mj.jnt_limited), "no joint limits (limited=false, or disable limits)"),
+            (mj.neq > 0, "no equality constraints"),
+            (mj.ntendon > 0, "no tendons"),
+            (mj.nflex > 0, "no flexes"),
+            (mj.nmocap > 0, "no mocap bodies"),
+            (mj.nsensor > 0, "no sensors"),
+            (mj.nplugin > 0, "no plugins"),
+            (np.any(mj.jnt_stiffness), "no joint springs (stiffness 0)"),
+            (np.any(mj.dof_frictionloss), "no friction loss"),
+            (mj.na > 0 or np.any(mj.actuator_dyntype), "actuators without dynamics (no activations)"),
+            (np.any(mj.actuator_trntype != mujoco.mjtTrn.mjTRN_JOINT), "actuators must act on a joint (trn joint)"),
+            (np.any(mj.actuator_gaintype != mujoco.mjtGain.mjGAIN_FIXED)
+             or np.any(mj.actuator_biastype != mujoco.mjtBias.mjBIAS_AFFINE),
+             "actuators must be fixed-gain, affine-bias (position/velocity servos)"),
+            (off(D.mjDSBL_ACTUATION), "actuation must be enabled"),
+            (gravity and (np.any(mj.body_gravcomp[1:] != 1) or np.any(mj.jnt_actgravcomp)),
+             "gravity must be off or fully compensated (gravcomp 1 on every body, as a passive force)"),
+            (bool(mj.opt.density or mj.opt.viscosity or np.any(mj.opt.wind)), "no fluid forces"),
+        )
+        bad = [msg for broken, msg in rules if broken]
         if bad:
             raise ValueError("ChainDynamics does not cover this model: " + "; ".join(bad))
 
@@ -379,169 +356,4 @@ class ChainDynamics:
         return q, v
 
 
-class UR3e(PipelineEnv):
-    obs_dim = task.OBS_DIM
-    goal_dim = task.GOAL_DIM
-    action_dim = task.ACTION_DIM
-    init_dim = task.INIT_DIM
-
-    def __init__(
-        self,
-        reward: str = "sparse",
-        init: str = "home",
-        goal_sampler: str = "spherical",
-        success_radius: float = task.SUCCESS_RADIUS,
-        model_path: str | None = None,
-        physics: str = "fast",
-    ):
-        task.validate_options(reward, init, goal_sampler, success_radius)
-        if physics not in PHYSICS:
-            raise ValueError(f"ur3e physics must be one of {PHYSICS}, got {physics!r}")
-        self.physics = physics
-        self.reward_type, self.init, self.goal_sampler = reward, init, goal_sampler
-        self.success_radius = float(success_radius)
-        mj = load_mj_model(model_path)
-        if abs(mj.opt.timestep - task.TIMESTEP) > 1e-12:
-            raise ValueError(f"ur3e model timestep {mj.opt.timestep} != {task.TIMESTEP}")
-        self._qadr = [int(mj.jnt_qposadr[mj.joint(n).id]) for n in task.JOINT_NAMES]
-        self._vadr = [int(mj.jnt_dofadr[mj.joint(n).id]) for n in task.JOINT_NAMES]
-        self._fadr = [int(mj.jnt_qposadr[mj.joint(n).id]) for n in task.FINGER_JOINTS]
-        if self._qadr != list(range(6)) or self._vadr != list(range(6)) or mj.nu != mj.nq:
-            raise ValueError("ur3e model: the 6 arm joints must come first and each joint have one actuator")
-        self._ee = mj.site(task.EE_SITE).id
-        self.mj_model = mj
-        self._chain = ChainDynamics(mj) if physics == "fast" else None
-        super().__init__(sys=mjcf.load_model(mj), backend="mjx", n_frames=task.N_FRAMES)
-
-    # -- Brax Env interface ---------------------------------------------------------------------
-    @property
-    def observation_size(self) -> int:
-        return self.obs_dim
-
-    @property
-    def action_size(self) -> int:
-        return self.action_dim
-
-    def reset(self, key: jax.Array, init: jax.Array | None = None, goal: jax.Array | None = None) -> State:
-        k_init, k_goal = jax.random.split(key)
-        if init is None:
-            init = self.sample_init(k_init) if self.init == "random" else self.home_init()
-        if goal is None:
-            goal = self.sample_goal(k_goal)
-        init = jnp.asarray(init, jnp.float32)
-        if init.shape != (self.init_dim,):
-            raise ValueError(f"ur3e init must have shape ({self.init_dim},), got {init.shape}")
-        goal = jnp.asarray(goal, jnp.float32)
-        if goal.shape != (self.goal_dim,):
-            raise ValueError(f"ur3e goal must have shape ({self.goal_dim},), got {goal.shape}")
-        # Non-finite init entries go to home; the rest is clipped to the ranges.
-        init = task.clip_init(jnp.where(jnp.isfinite(init), init, 0.0))
-        q = jnp.zeros(self.sys.nq, jnp.float32).at[:5].set(init)
-        ps = self.pipeline_init(q, jnp.zeros(self.sys.nv, jnp.float32), ctrl=q)
-        obs = self._obs(ps)
-        return self._state(ps, obs, goal, jnp.bool_(False), {}, {})
-
-    def scale_action(self, action: jax.Array) -> jax.Array:
-        """Policy units [-1, 1] -> joint-target deltas in radians (+-3 deg)."""
-        return task.scale_action(action)
-
-    def step(self, state: State, action: jax.Array) -> State:
-        action, bad = sanitize_action(jnp.asarray(action, jnp.float32), self.action_dim)
-        ps0 = state.pipeline_state
-        ctrl = ps0.ctrl.at[:5].set(task.next_target(ps0.qpos[:5], action))
-        ps = self._physics_step(ps0, ctrl)
-        diverged = ~(jnp.all(jnp.isfinite(ps.qpos)) & jnp.all(jnp.isfinite(ps.qvel)))
-        obs = self._obs(ps)
-        diverged |= ~jnp.all(jnp.isfinite(obs))
-        # Keep the last finite physics state: nothing non-finite leaves this function.
-        ps = jax.tree.map(lambda new, old: jnp.where(diverged, old, new), ps, ps0)
-        obs = jnp.where(diverged, state.obs, obs)
-        return self._state(ps, obs, state.info["goal"], bad | diverged, state.info, state.metrics)
-
-    def _physics_step(self, ps, ctrl: jax.Array):
-        """``N_FRAMES`` physics steps with ``ctrl`` held. ``physics="mjx"``: Brax's ``pipeline_step``
-        (``mjx.step`` each substep). ``"fast"``: the first ``N_FRAMES - 1`` substeps by
-        :class:`ChainDynamics` on (qpos, qvel) only, the last one by ``mjx.step`` through Brax's pipeline,
-        so the returned pipeline state (every MJX field, Brax's ``x``/``xd``) is built exactly as before."""
-        if self._chain is None:
-            return self.pipeline_step(ps, ctrl)
-        n = self._n_frames - 1
-        c = tuple(ctrl[i] for i in range(self.sys.nu))
-
-        def body(qv, _):
-            return self._chain.step(*qv, c), None
-
-        qv = (tuple(ps.qpos[i] for i in range(self.sys.nq)), tuple(ps.qvel[i] for i in range(self.sys.nv)))
-        q, v = jax.lax.scan(body, qv, None, n)[0]
-        ps = ps.replace(qpos=jnp.stack(q), qvel=jnp.stack(v), time=ps.time + n * self.sys.opt.timestep)
-        return self._pipeline.step(self.sys, ps, ctrl, self._debug)
-
-    def _obs(self, ps) -> jax.Array:
-        gripper = task.gripper_closure(ps.qpos[jnp.array(self._fadr)])
-        return task.make_obs(ps.qpos[:6], ps.qvel[:6], gripper, ps.site_xpos[self._ee])
-
-    def _state(self, ps, obs: jax.Array, goal: jax.Array, nan: jax.Array, info: dict, metrics: dict) -> State:
-        """``info``/``metrics`` of the previous state are carried over (Brax's wrappers keep theirs there)."""
-        achieved = task.achieved_from_obs(obs)
-        success = self.is_success(achieved, goal) & ~nan
-        reward = jnp.where(nan, jnp.zeros(()), self.compute_reward(achieved, goal))
-        # float32 done, as Brax's wrappers and trainers need (bool flags are in info).
-        done = (success | nan).astype(jnp.float32)
-        info = {**info, "goal": goal, "achieved": achieved, "success": success, "nan": nan}
-        return State(pipeline_state=ps, obs=obs, reward=reward, done=done, metrics=dict(metrics), info=info)
-
-    # -- goal-env protocol ----------------------------------------------------------------------
-    def achieved_goal(self, state: State) -> jax.Array:
-        return task.achieved_from_obs(state.obs)
-
-    def is_success(self, achieved: jax.Array, desired: jax.Array) -> jax.Array:
-        return task.is_success(achieved, desired, self.success_radius)
-
-    def compute_reward(self, achieved: jax.Array, desired: jax.Array) -> jax.Array:
-        return task.compute_reward(achieved, desired, self.reward_type, self.success_radius)
-
-    def sample_goal(self, key: jax.Array) -> jax.Array:
-        return task.sample_goal_from_unit(jax.random.uniform(key, (3,)), self.goal_sampler)
-
-    def sample_init(self, key: jax.Array) -> jax.Array:
-        return task.init_from_unit(jax.random.uniform(key, (5,)))
-
-    def home_init(self) -> jax.Array:
-        return jnp.asarray(task.HOME)
-
-
-def ik_distance(mj: mujoco.MjModel, goal, restarts: int = 8, iters: int = 100, seed: int = 0,
-                tol: float = 1e-3) -> float:
-    """Smallest ||ee - goal|| found by damped least-squares IK (MuJoCo C) over the 5 controlled joints,
-    clamped to the Table 4.1 ranges, from home and ``restarts - 1`` random starts. An upper bound on the
-    true distance from ``goal`` to the reachable set (used to check the goal space is reachable)."""
-    import numpy as np
-
-    d = mujoco.MjData(mj)
-    rng = np.random.default_rng(seed)
-    goal = np.asarray(goal, float)
-    ee = mj.site(task.EE_SITE).id
-    jacp = np.zeros((3, mj.nv))
-    best = np.inf
-    for r in range(restarts):
-        q = np.zeros(5) if r == 0 else rng.uniform(task.JOINT_LOW, task.JOINT_HIGH)
-        for _ in range(iters):
-            d.qpos[:] = 0
-            d.qpos[:5] = q
-            mujoco.mj_kinematics(mj, d)
-            err = goal - d.site_xpos[ee]
-            dist = float(np.linalg.norm(err))
-            best = min(best, dist)
-            if dist < tol:
-                return best
-            mujoco.mj_comPos(mj, d)
-            mujoco.mj_jacSite(mj, d, jacp, None, ee)
-            J = jacp[:, :5]
-            dq = J.T @ np.linalg.solve(J @ J.T + 1e-3 * np.eye(3), err)
-            q = np.clip(q + np.clip(dq, -0.3, 0.3), task.JOINT_LOW, task.JOINT_HIGH)
-    return best
-
-
-register_environment("asp_jax_ur3e", UR3e)
-
-__all__ = ["PHYSICS", "ChainDynamics", "UR3e", "ik_distance", "load_mj_model"]
+__all__ = ["ChainDynamics"]
