@@ -348,6 +348,8 @@ def load(path: str | Path, overrides: list[str] | dict | None = None) -> Config:
         text = path.read_text()
     except OSError as e:
         raise ConfigError(f"{path}: cannot read config file: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{path}: not a text file (byte {e.start} is not UTF-8)") from None
     try:
         data = _yaml_load(text)
     except yaml.YAMLError as e:

@@ -3,3 +3,7 @@
 
 class UserError(Exception):
     """Bad input: a config, a file, a run directory. The message names what and why."""
+
+
+class RunFileError(UserError, ValueError):
+    """A run directory's file (``metrics.csv``, ``config.yaml``) that is not as the trainer writes it."""

@@ -18,6 +18,7 @@ Several run directories on one figure compare experiments; each keeps its colour
 from __future__ import annotations
 
 import csv
+import io
 import math
 import re
 import textwrap
@@ -31,6 +32,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
+
+from asp_jax.errors import RunFileError
 
 COLUMNS = (
     "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
@@ -76,43 +79,51 @@ def _read_config(path: Path) -> dict:
     cfg_path = path / "config.yaml"
     if not cfg_path.is_file():
         return {}
-    try:
-        from asp_jax import config
+    from asp_jax import config
 
+    try:
         return config.to_dict(config.load(cfg_path))
     except Exception as err:  # an older/newer schema must not stop us from plotting its metrics
+        try:
+            data = yaml.safe_load(cfg_path.read_bytes().decode())
+        except (UnicodeDecodeError, yaml.YAMLError):
+            data = None
+        if not isinstance(data, dict):  # not a schema question: the file is corrupt
+            raise RunFileError(str(err)) from None
         warnings.warn(f"{cfg_path}: not a valid config for this version ({err}); reading it as plain YAML",
                       stacklevel=3)
-        data = yaml.safe_load(cfg_path.read_text())
-        return data if isinstance(data, dict) else {}
+        return data
 
 
 def _read_metrics(csv_path: Path) -> dict[str, np.ndarray]:
     if not csv_path.is_file():
         raise FileNotFoundError(f"{csv_path}: no metrics.csv, so {csv_path.parent} is not a run directory "
                                 "written by the trainer (or it has not evaluated yet)")
-    with csv_path.open(newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader, None)
-        if header is None:
-            raise ValueError(f"{csv_path}: empty file, expected a header row with {', '.join(COLUMNS)}")
-        header = [h.strip() for h in header]
-        missing = [c for c in REQUIRED if c not in header]
-        if missing:
-            raise ValueError(f"{csv_path}: missing column(s) {', '.join(missing)}; header is {header}")
-        rows = []
-        for lineno, row in enumerate(reader, start=2):
-            if not row:
-                continue
-            if len(row) != len(header):
-                raise ValueError(
-                    f"{csv_path}, line {lineno}: {len(row)} fields, the header has {len(header)}")
-            try:
-                rows.append([float(v) if v.strip() else math.nan for v in row])
-            except ValueError:
-                raise ValueError(f"{csv_path}, line {lineno}: a value is not a number: {row}") from None
+    try:
+        text = csv_path.read_text()
+    except UnicodeDecodeError as e:
+        raise RunFileError(f"{csv_path}: not a text file (byte {e.start} is not UTF-8)") from None
+    reader = csv.reader(io.StringIO(text))
+    header = next(reader, None)
+    if header is None:
+        raise RunFileError(f"{csv_path}: empty file, expected a header row with {', '.join(COLUMNS)}")
+    header = [h.strip() for h in header]
+    missing = [c for c in REQUIRED if c not in header]
+    if missing:
+        raise RunFileError(f"{csv_path}: missing column(s) {', '.join(missing)}; header is {header}")
+    rows = []
+    for lineno, row in enumerate(reader, start=2):
+        if not row:
+            continue
+        if len(row) != len(header):
+            raise RunFileError(
+                f"{csv_path}, line {lineno}: {len(row)} fields, the header has {len(header)}")
+        try:
+            rows.append([float(v) if v.strip() else math.nan for v in row])
+        except ValueError:
+            raise RunFileError(f"{csv_path}, line {lineno}: a value is not a number: {row}") from None
     if not rows:
-        raise ValueError(f"{csv_path}: no evaluation rows yet (only a header)")
+        raise RunFileError(f"{csv_path}: no evaluation rows yet (only a header)")
     data = np.asarray(rows, dtype=np.float64)
     cols = {h: data[:, i] for i, h in enumerate(header)}
     return {c: cols.get(c, np.full(len(data), np.nan)) for c in dict.fromkeys(COLUMNS + tuple(header))}

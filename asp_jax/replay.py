@@ -11,8 +11,8 @@ API (all pure; ``vmap`` over seeds for one buffer per seed):
   position p of the same episode sit at p+1, p+2, ... (mod capacity): what HER's ``future`` needs.
 - ``sample_indices(state, key, n) -> [n] int32`` uniform over the valid rows; ``gather(state, idx)``;
   ``sample(state, key, n)`` = both.
-- ``memory_bytes(capacity, example, seeds=1)``; ``check_memory(...)`` raises ``MemoryError`` naming the
-  bytes needed and available.
+- ``memory_bytes(capacity, example, seeds=1)``; ``check_memory(...)`` raises ``BufferTooLarge`` (a
+  ``MemoryError`` and a ``UserError``: the CLI prints it as one line) naming the bytes needed and available.
 
 ``pos`` is the next write position and ``size`` the number of valid rows (<= capacity). Rows are
 filled from 0 and never freed, so the valid rows are always ``[0, size)``. Sampling an empty buffer
@@ -29,6 +29,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 from flax import struct
+
+from asp_jax.errors import UserError
 
 
 @struct.dataclass
@@ -64,13 +66,17 @@ def _gib(n: int) -> str:
     return f"{n / 2**30:.2f} GiB"
 
 
+class BufferTooLarge(UserError, MemoryError):
+    """The configured buffers do not fit in RAM: a config error, found before anything is allocated."""
+
+
 def check_memory(capacity: int, example: Any, seeds: int = 1, fraction: float = 0.9) -> int:
-    """Raises ``MemoryError`` if the buffers would take more than ``fraction`` of available RAM."""
+    """Raises ``BufferTooLarge`` if the buffers would take more than ``fraction`` of available RAM."""
     need = memory_bytes(capacity, example, seeds)
     avail = available_memory_bytes()
     if need > fraction * avail:
         per_row = need // max(1, capacity * seeds)
-        raise MemoryError(
+        raise BufferTooLarge(
             f"replay buffer needs {_gib(need)} ({capacity} transitions x {seeds} seeds x {per_row} bytes) "
             f"but only {_gib(avail)} of RAM is available; lower td3.buffer_size or train.seeds"
         )
@@ -138,6 +144,6 @@ def sample(state: ReplayState, key: jax.Array, n: int) -> Any:
 
 
 __all__ = [
-    "ReplayState", "add", "add_trajectories", "available_memory_bytes", "check_memory", "gather", "init",
-    "memory_bytes", "sample", "sample_indices",
+    "BufferTooLarge", "ReplayState", "add", "add_trajectories", "available_memory_bytes", "check_memory", "gather",
+    "init", "memory_bytes", "sample", "sample_indices",
 ]

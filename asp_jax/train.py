@@ -86,14 +86,16 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
         from asp_jax import train_single
 
         out_dir = Path(out_dir or default_run_dir(cfg))
+        train_single.check_memory(cfg, cfg.train.seeds)  # before the run directory exists
         _prepare_dir(out_dir, cfg)
         return train_single.train_single(cfg, out_dir, cfg.train.seeds)
     out_dir = Path(out_dir or default_run_dir(cfg))
-    _prepare_dir(out_dir, cfg, write=is_main_process())
     from asp_jax.program import bob_example
 
     prog, mesh = build_sharded(cfg, devices, split_episodes)
+    # before the run directory exists: a buffer that cannot fit leaves nothing behind
     replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds // jax.process_count())
+    _prepare_dir(out_dir, cfg, write=is_main_process())
     if seeds is not None:
         if len(seeds) != cfg.train.seeds:
             raise ValueError(f"{len(seeds)} seeds given for train.seeds = {cfg.train.seeds}")
@@ -322,12 +324,19 @@ def _write_rows(path: Path, rows: list[dict]) -> None:
 def _read_rows(path: Path) -> list[dict]:
     if not path.exists():
         return []
-    text = read_text(path, "metrics")
-    out = []
-    for r in csv.DictReader(io.StringIO(text)):
-        out.append({k: (int(v) if k in ("seed", "episode", "env_steps", "alice_env_steps") else float(v))
-                    for k, v in r.items()})
-    return out
+    reader = None
+    try:
+        reader = csv.DictReader(io.StringIO(read_text(path, "metrics")))
+        if not {"seed", "episode"} <= set(reader.fieldnames or ()):
+            raise ValueError(f"header {reader.fieldnames} lacks seed, episode")
+        # a short row gives None, a long one a None key: both fail the conversions (TypeError)
+        return [{k: (int(v) if k in ("seed", "episode", "env_steps", "alice_env_steps") else float(v))
+                 for k, v in r.items()} for r in reader]
+    except OSError as e:
+        raise RunError(str(e)) from None  # read_text names the file and the reason
+    except (ValueError, TypeError) as e:
+        at = f", line {reader.line_num}" if reader is not None and reader.line_num else ""
+        raise RunError(f"{path}{at}: not a metrics file as the trainer writes it ({e})") from None
 
 
 def _write_curriculum(out_dir: Path, out: dict, episodes_per_chunk: int) -> None:

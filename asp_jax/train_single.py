@@ -290,18 +290,24 @@ def _fmt(x: Any) -> Any:
     return x
 
 
+def check_memory(cfg: C.Config, seeds: int) -> SingleProgram:
+    """``cfg``'s program, after checking that its replay buffers fit in RAM (``replay.BufferTooLarge``)."""
+    prog = build(cfg)
+    if prog.agent == "td3":
+        replay.check_memory(prog.capacity, prog.transition_example(), seeds=seeds)
+    return prog
+
+
 def train_single(cfg: C.Config, out_dir: Path, seeds: int | None = None, progress: bool = True) -> dict:
     """Trains ``seeds`` (default ``cfg.train.seeds``) seeds of ``cfg`` in one program into ``out_dir``."""
     seeds = int(seeds or cfg.train.seeds)
     if cfg.curriculum.name != "none":
         raise C.ConfigError(f"train_single: curriculum.name = {cfg.curriculum.name!r}: expected 'none'")
+    prog = check_memory(cfg, seeds)  # before anything is written
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out_dir / "config.yaml", C.dump(cfg))
-    prog = build(cfg)
     columns = BASE_COLUMNS + (TD3_COLUMNS if prog.agent == "td3" else PPO_COLUMNS)
-    if prog.agent == "td3":
-        replay.check_memory(prog.capacity, prog.transition_example(), seeds=seeds)
     seed_ids = jnp.arange(seeds, dtype=jnp.int32) + cfg.train.seed
 
     t0 = time.perf_counter()

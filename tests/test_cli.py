@@ -117,3 +117,61 @@ def test_resume_refuses_overrides(run_dir, capsys):
     assert "--episodes extends a run given with --resume" in capsys.readouterr().err
     assert cli.main(["train", "--resume", str(run_dir), "--episodes", "0"]) == 2
     assert "must be >= 1" in capsys.readouterr().err
+
+
+def _one_line_error(code, capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and err.startswith("asp-jax: error: "), (code, err)
+    return err
+
+
+@pytest.mark.parametrize("config", ["tiny", "configs/pendulum_td3.yaml"])
+def test_impossible_buffer_is_one_line_and_leaves_no_run_directory(config, tmp_path, capsys):
+    """10^12 transitions (TB of RAM): refused before the run directory is made. Single-task TD3 caps its
+    buffer at the run's transitions, so the Pendulum case also asks for 10^12 episodes."""
+    if config == "tiny":
+        config = tmp_path / "tiny.yaml"
+        config.write_text(TINY)
+        extra = []
+    else:
+        extra = ["--set", "train.episodes=1000000000000"]
+    out = tmp_path / "run"
+    code = cli.main(["train", str(config), "--out", str(out), "--no-progress", "--set",
+                     "td3.buffer_size=1000000000000", *extra])
+    assert "replay buffer needs" in _one_line_error(code, capsys)
+    assert not out.exists()
+
+
+CORRUPT = {  # name -> (file, bytes, or a function of the file's text)
+    "config not YAML": ("config.yaml", b"td3: [hidden: 16\n"),
+    "config binary": ("config.yaml", b"\x00\xff\xfe\x80 not text"),
+    "config a list": ("config.yaml", b"- td3\n- ppo\n"),
+    "metrics binary": ("metrics.csv", b"\x00\xff\xfe\x80 not text"),
+    "metrics truncated row": ("metrics.csv", lambda t: t[: len(t) - len(t.splitlines()[-1]) // 2 - 1]),
+    "metrics not a number": ("metrics.csv", lambda t: t.replace("\n1,8,", "\n1,eight,", 1)),
+    "metrics no header": ("metrics.csv", lambda t: "\n".join(t.splitlines()[1:]) + "\n"),
+}
+COMMANDS = {
+    "plot": lambda d: ["plot", str(d), "--out", str(d / "p")],
+    "eval": lambda d: ["eval", str(d), "--goals", "2"],
+    "render": lambda d: ["render", str(d), "--out", str(d / "v.mp4")],
+    "resume": lambda d: ["train", "--resume", str(d), "--no-progress", "--no-plots"],
+}
+# eval and render read config.yaml and the checkpoints, never metrics.csv
+CASES = [(c, cmd) for c in CORRUPT for cmd in COMMANDS if CORRUPT[c][0] == "config.yaml" or cmd in ("plot", "resume")]
+
+
+@pytest.mark.parametrize("case,command", CASES)
+def test_corrupt_run_file_is_one_line(case, command, run_dir, tmp_path, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(run_dir, run)
+    name, content = CORRUPT[case]
+    path = run / name
+    if callable(content):
+        content = content(path.read_text()).encode()
+        assert content != (run_dir / name).read_bytes()
+    path.write_bytes(content)
+    before = {f: (run / f).read_bytes() for f in ("config.yaml", "metrics.csv")}
+    err = _one_line_error(cli.main(COMMANDS[command](run)), capsys)
+    assert name in err
+    assert {f: (run / f).read_bytes() for f in before} == before  # nothing rewritten
