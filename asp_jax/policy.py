@@ -1,8 +1,11 @@
 """Run a trained policy outside JAX: ``asp_jax.policy.load(run_dir, seed=0).act(observation, goal)``.
 
 ``act`` takes a NumPy observation (and a goal for goal-conditioned envs) and returns the deterministic
-action in the env's own units (UR3e: joint-target deltas in radians; point mass: displacement; Pendulum:
-torque). ``act_normalized`` returns the policy's [-1, 1] output that ``env.step`` expects.
+action in policy units, [-1, 1] per dimension: what every env of this package takes, the JAX envs'
+``step`` and the Gymnasium envs of ``asp_jax.gym`` alike (``asp_jax/UR3eReach-v0``:
+``env.step(pi.act(obs["observation"], obs["desired_goal"]))``). Each env scales it to its own units in
+one place; ``scale_action(pi.env, a)`` shows them (UR3e: joint-target deltas in radians, at most 3°;
+point mass: displacement; Pendulum: torque).
 
 For curriculum runs the policy is Bob's TD3 actor from the latest checkpoint; for single-task runs
 (curriculum ``none``) it is the TD3 actor or the PPO mean from ``learner.msgpack``.
@@ -24,7 +27,8 @@ from asp_jax.errors import UserError
 
 
 def scale_action(env, action):
-    """Policy units [-1, 1] -> the env's units (the envs' own scaling, in one place each)."""
+    """Policy units [-1, 1] -> the env's physical units (the envs' own scaling, in one place each); the
+    envs apply it themselves in ``step``, so this is for inspecting actions, never for feeding them back."""
     if hasattr(env, "scale_action"):
         return env.scale_action(action)
     return action * env.max_action
@@ -51,13 +55,11 @@ class Policy:
             raise ValueError("this policy is not goal-conditioned: pass no goal")
         return jnp.asarray(obs)
 
-    def act_normalized(self, observation, goal=None) -> np.ndarray:
+    def act(self, observation, goal=None) -> np.ndarray:
+        """The deterministic action in policy units [-1, 1] (what the envs' ``step`` takes)."""
         x = self._input(observation, goal)
         a = np.asarray(self._act(x.reshape(-1, x.shape[-1]))).reshape(x.shape[:-1] + (self.env.action_dim,))
         return np.clip(a, -1.0, 1.0)
-
-    def act(self, observation, goal=None) -> np.ndarray:
-        return np.asarray(scale_action(self.env, self.act_normalized(observation, goal)))
 
 
 def _seed_index(cfg: C.Config, seed: int, run_dir: Path) -> int:

@@ -99,7 +99,7 @@ def test_plot_command_compares_runs(run_dir, tmp_path, capsys):
 def test_policy_load_acts_outside_jax(run_dir):
     pi = policy.load(run_dir, seed=1)
     a = pi.act(np.zeros(2), np.array([1.0, -1.0]))
-    assert a.shape == (2,) and np.all(np.abs(a) <= 0.05 + 1e-7)  # point-mass units
+    assert a.shape == (2,) and np.all(np.abs(a) <= 1.0)  # policy units (the gym test below pins them)
     batch = pi.act(np.zeros((3, 2)), np.array([1.0, -1.0]))
     np.testing.assert_allclose(batch[0], a, rtol=1e-5)
     with pytest.raises(ValueError, match="goal-conditioned"):
@@ -109,6 +109,37 @@ def test_policy_load_acts_outside_jax(run_dir):
     with pytest.raises(Exception, match="no seed 7"):
         policy.load(run_dir, seed=7)
 
+
+
+def test_policy_act_drives_the_gym_env_as_training_did(run_dir):
+    """``act``'s output goes straight into our Gymnasium env and moves it as Bob's deterministic in-graph
+    episode (``rollout.bob_episode``) moved the JAX env. With ``act`` in the env's units (before) each
+    gym step moved 0.05x as far: 0.0025 instead of up to 0.05."""
+    import gymnasium
+    import jax
+
+    import asp_jax.gym  # noqa: F401  (registers the envs)
+    from asp_jax.agents import td3
+    from asp_jax.policy import restore_program_state
+    from asp_jax.rollout import bob_episode
+
+    prog, state, _ = restore_program_state(run_dir)
+    bob = jax.tree.map(lambda x: x[1], state.bob)  # seed 1 (train.seed 0)
+    init, goal = np.array([0.3, -0.2], np.float32), np.array([-0.6, 0.8], np.float32)  # 1.35 apart
+    T = prog.cfg.td3.max_steps  # 10 steps of at most 0.05: the goal stays out of reach
+    s0 = prog.env.reset(jax.random.PRNGKey(0), init=init, goal=goal)
+    traj, _, _ = bob_episode(prog.env, lambda o, _k: td3.act(prog.bob_spec, bob, o), s0, goal, T,
+                             jax.random.PRNGKey(1))
+    assert bool(np.all(traj.mask))
+    in_graph = np.asarray(traj.next_obs)  # [T, 2]
+    assert np.abs(in_graph[-1] - init).max() > 0.05  # the policy moves the point mass
+    pi = policy.load(run_dir, seed=1)
+    env = gymnasium.make("asp_jax/PointMass2D-v0")
+    obs, _ = env.reset(seed=0, options={"init": init, "goal": goal})
+    for t in range(T):
+        obs, _, terminated, truncated, _ = env.step(pi.act(obs["observation"], obs["desired_goal"]))
+        np.testing.assert_allclose(obs["observation"], in_graph[t], rtol=0, atol=1e-5, err_msg=f"step {t}")
+        assert not (terminated or truncated)
 
 def test_resume_refuses_overrides(run_dir, capsys):
     assert cli.main(["train", "--resume", str(run_dir), "--set", "td3.actor_lr=1"]) == 2

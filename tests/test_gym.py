@@ -284,3 +284,42 @@ def test_wrong_action_shape_raises(make):
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action must have shape"):
         env.step(np.zeros(7, np.float32))
+
+
+def test_policy_act_drives_the_gym_arm_as_the_mjx_env():
+    """``Policy.act`` (what ``policy.load`` returns; here with a freshly initialised TD3 actor) goes straight
+    into ``asp_jax/UR3eReach-v0`` and the arm follows the states the MJX env reaches in graph with the same
+    actor, within the MJX-vs-C tolerances above. With ``act`` in radians (before) the gym arm moved 0.052x
+    as far."""
+    from asp_jax import config as C
+    from asp_jax import policy
+    from asp_jax.agents import td3
+    from asp_jax.envs.ur3e import UR3e
+
+    cfg = C.from_dict({"env": {"name": "ur3e"}, "td3": {"hidden": 32}})
+    env = UR3e(reward="sparse")
+    spec = td3.from_config(cfg.td3, env.obs_dim + env.goal_dim, env.action_dim)
+    bob = td3.init(spec, jax.random.PRNGKey(3))
+    act = lambda o: td3.act(spec, bob, o)  # noqa: E731
+    pi = policy.Policy(cfg, env, act, seed=0, step=None)
+    steps, goal = 10, jnp.array([0.5, 0.3, 0.05])  # far from home: no success in 10 steps
+
+    def roll(goal):
+        s0 = env.reset(jax.random.PRNGKey(0), init=env.home_init(), goal=goal)
+
+        def body(s, _):
+            s = env.step(s, act(jnp.concatenate([s.obs, goal])))
+            return s, s.obs
+
+        return jax.lax.scan(body, s0, None, steps)[1]
+
+    in_graph = np.asarray(jax.jit(roll)(goal))  # [steps, 16]
+    assert np.abs(in_graph[-1, :5]).max() > np.deg2rad(5)  # the actor moves the arm
+    genv = gymnasium.make("asp_jax/UR3eReach-v0")
+    obs, _ = genv.reset(seed=0, options={"init": "home", "goal": np.asarray(goal)})
+    for t in range(steps):
+        obs, _, terminated, _, _ = genv.step(pi.act(obs["observation"], obs["desired_goal"]))
+        o = obs["observation"]
+        assert not terminated
+        assert np.abs(o[task.OBS_QPOS] - in_graph[t, task.OBS_QPOS]).max() < 1e-4, t
+        assert np.abs(o[task.OBS_EE] - in_graph[t, task.OBS_EE]).max() < 1e-5, t
