@@ -40,7 +40,8 @@ COLUMNS = (
     "alice_ep_len", "bob_ep_len", "alice_window", "eval_return", "td3_critic_loss", "td3_actor_loss",
     "td3_q", "ppo_loss", "ppo_entropy",
 )
-REQUIRED = ("seed", "episode", "env_steps", "eval_success")
+REQUIRED = ("seed", "episode", "env_steps")
+EVAL = ("eval_success", "eval_return")  # one of them: curriculum runs write both, single-task runs the return
 SMOOTH = 5  # evaluations in the moving average (thesis)
 REACHED, MISSED = "#1a9641", "#d7191c"
 DPI = 120
@@ -109,6 +110,8 @@ def _read_metrics(csv_path: Path) -> dict[str, np.ndarray]:
         raise RunFileError(f"{csv_path}: empty file, expected a header row with {', '.join(COLUMNS)}")
     header = [h.strip() for h in header]
     missing = [c for c in REQUIRED if c not in header]
+    if not any(c in header for c in EVAL):
+        missing.append(" or ".join(EVAL))
     if missing:
         raise RunFileError(f"{csv_path}: missing column(s) {', '.join(missing)}; header is {header}")
     rows = []

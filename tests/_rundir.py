@@ -1,10 +1,11 @@
 """Writes synthetic run directories in the trainer's layout, for tests of the readers (plots, summary).
 
 Layout (the trainer's contract): ``config.yaml`` (resolved ``asp_jax.config.Config``), ``versions.json``,
-``metrics.csv`` (one row per seed and evaluation, columns ``asp_jax.plots.COLUMNS`` in order, NaN where
-not applicable) and ``curriculum/goals_<first episode, 9 digits>.npz`` per compiled chunk with
-``episode`` [E], ``goal`` [S, E, D], ``success`` [S, E], ``from_alice`` [S, E]. Replace with a tiny real
-run once the trainer exists.
+``metrics.csv`` (one row per seed and evaluation, NaN where not applicable) in the columns the trainer
+writes: ``asp_jax.train.METRIC_COLUMNS`` for curriculum runs, ``asp_jax.train_single``'s
+``BASE_COLUMNS + TD3_COLUMNS`` for single-task runs (no ``eval_success`` column there), and
+``curriculum/goals_<first episode, 9 digits>.npz`` per compiled chunk with ``episode`` [E], ``goal``
+[S, E, D], ``success`` [S, E], ``from_alice`` [S, E].
 """
 
 from __future__ import annotations
@@ -16,13 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from asp_jax import config
+from asp_jax import config, train_single
+from asp_jax.train import METRIC_COLUMNS
 
-COLUMNS = (
-    "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
-    "alice_ep_len", "bob_ep_len", "alice_window", "eval_return", "td3_critic_loss", "td3_actor_loss",
-    "td3_q", "ppo_loss", "ppo_entropy",
-)
+# the trainer's own column lists, so the fixture cannot drift from what it writes
+COLUMNS = tuple(METRIC_COLUMNS)
+SINGLE_COLUMNS = tuple(train_single.BASE_COLUMNS + train_single.TD3_COLUMNS)
 
 
 def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim: int = 2,
@@ -43,7 +43,8 @@ def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim:
     nan = math.nan
     with (path / "metrics.csv").open("w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(COLUMNS)
+        columns = SINGLE_COLUMNS if single else COLUMNS
+        w.writerow(columns)
         for s in range(seeds):
             steps = 0.0
             for k, ep in enumerate(range(eval_every, episodes + 1, eval_every)):
@@ -60,10 +61,12 @@ def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim:
                     "bob_ep_len": 100 - 60 * p,
                     "alice_window": 15 + 40 * p if asp else nan,
                     "eval_return": -1500 + 1300 * p if single else nan,
+                    "eval_return_std": 100 * (1 - p) if single else nan,
+                    "train_return": -1500 + 1200 * p if single else nan,
                     "td3_critic_loss": r.random(), "td3_actor_loss": -r.random(), "td3_q": -p,
                     "ppo_loss": r.random() if asp else nan, "ppo_entropy": r.random() if asp else nan,
                 }
-                w.writerow([row[c] for c in COLUMNS])
+                w.writerow([row.get(c, nan) for c in columns])
     if write_curriculum and not single:
         write_curriculum_chunks(path, env=env, dim=dim, seeds=seeds, episodes=episodes,
                                 chunk_episodes=chunk_episodes, from_alice=asp, rng=rng)

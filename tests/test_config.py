@@ -60,7 +60,8 @@ def test_validation_errors(tmp_path, text, overrides, expect):
     with pytest.raises(C.ConfigError, match=expect) as err:
         C.load(p, overrides)
     msg = str(err.value)
-    assert "\n" not in msg and str(p) in msg or overrides
+    assert "\n" not in msg  # one line, also for --set errors (the old `and ... or overrides` skipped them)
+    assert str(p) in msg or (overrides and f"--set {overrides[0]!r}" in msg)  # names the file or the --set
 
 
 def test_unreadable_and_invalid_yaml(tmp_path):

@@ -10,9 +10,31 @@ import numpy as np
 
 from asp_jax import _runtime
 
+_COMPILED_AS = (
+    "import asp_jax, jax, jax.numpy as jnp\n"
+    "low = jax.jit(lambda x: jnp.tanh(jnp.sin(x) * 2 + x.sum(0)) @ x.T).lower(jnp.ones((64, 8)))\n"
+    "default, off, on = (low.compile(compiler_options=o).as_text() for o in\n"
+    "                    (None, {'xla_cpu_use_fusion_emitters': False}, {'xla_cpu_use_fusion_emitters': True}))\n"
+    "assert off != on\n"
+    "print('off' if default == off else 'on' if default == on else 'neither')\n"
+)
+
+
+def _default_compile(**env) -> str:
+    """How XLA compiles by default in a fresh process that imports asp_jax first: as with the fusion
+    emitters 'off' or 'on' (compared with the same program compiled with the option set explicitly)."""
+    env = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"} | {"JAX_COMPILATION_CACHE_DIR": ""} | env
+    out = subprocess.run([sys.executable, "-c", _COMPILED_AS], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return out.stdout.strip().splitlines()[-1]
+
 
 def test_fusion_emitters_are_off_for_mjx():
-    assert _runtime.fusion_emitters_disabled()
+    """``import asp_jax`` makes XLA compile with its CPU fusion emitters off: checked on what XLA compiles,
+    not on the flag string (which asp_jax itself writes). The control shows the check can fail: with
+    ``ASP_JAX_FUSION_EMITTERS=1`` asp_jax leaves XLA's default, and the same program compiles as 'on'."""
+    assert _default_compile() == "off"
+    assert _default_compile(ASP_JAX_FUSION_EMITTERS="1") == "on"
 
 
 def test_batched_qr_is_serialised_and_unchanged():

@@ -535,10 +535,12 @@ def test_brax_ppo_runs_unchanged(monkeypatch):
     env = UR3e(reward="dense", init="random")
     make_policy, params, metrics = ppo.train(
         environment=env, num_timesteps=32, episode_length=5, num_envs=4, batch_size=4, num_minibatches=1,
-        unroll_length=2, num_updates_per_batch=1, num_evals=0, num_eval_envs=1, seed=0,
+        unroll_length=2, num_updates_per_batch=1, num_evals=1, run_evals=False, num_eval_envs=1, seed=0,
         network_factory=lambda obs, act, **kw: ppo_networks(obs, act, **kw),
     )
-    assert np.isfinite(float(metrics.get("training/policy_loss", 0.0)))
+    # num_evals=1, run_evals=False: Brax returns the training metrics (num_evals=0 returned none, so a
+    # lookup with a default could not fail); same single training epoch either way.
+    assert np.isfinite(float(metrics["training/policy_loss"]))
     policy = make_policy(params, deterministic=True)
     a, _ = policy(jnp.zeros(16), jax.random.PRNGKey(0))
     assert a.shape == (5,)
