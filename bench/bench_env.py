@@ -64,8 +64,12 @@ from asp_jax.envs.ur3e import PHYSICS, UR3e, task  # noqa: E402
 from asp_jax.sharding import batch_mesh, shard_batch  # noqa: E402
 from tests._ik import ik_distance  # noqa: E402  (repository root is on sys.path)
 
-# B = 4096 hung (all threads in futex wait, no CPU use) when MuJoCo C's rollout ran after JAX had
-# started in the same process; C alone at 4096 was fine. Cause not isolated: pass --batch 4096 to try.
+# B >= 2048 can hang in an MJX program's first call (main thread in block_until_ready, every XLA pool
+# thread idle, no CPU use). Not MuJoCo C's rollout: it hung at B = 2048 with the rollout moved to a
+# spawned process too (2026-12-16). Both physics lower mjx.step's Cholesky to batched LAPACK calls
+# (lapack_spotrf_ffi, lapack_strsm_ffi); two independent batched cho_factor/cho_solve chains in one jit
+# hang alone, without MuJoCo, at B = 4096 (1 of 1 runs) and 2048 (1 of 3), never at <= 1024 or as one
+# chain: the jaxlib 0.10.x batched-LAPACK pool deadlock asp_jax._runtime works around for QR only.
 FULL_B = (1, 4, 16, 64, 256, 1024, 2048)
 QUICK_B = (64, 1024)
 
