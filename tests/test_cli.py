@@ -99,7 +99,7 @@ def test_plot_command_compares_runs(run_dir, tmp_path, capsys):
 def test_policy_load_acts_outside_jax(run_dir):
     pi = policy.load(run_dir, seed=1)
     a = pi.act(np.zeros(2), np.array([1.0, -1.0]))
-    assert a.shape == (2,) and np.all(np.abs(a) <= 0.05 + 1e-7)  # point-mass units
+    assert a.shape == (2,) and np.all(np.abs(a) <= 1.0)  # policy units (the gym test below pins them)
     batch = pi.act(np.zeros((3, 2)), np.array([1.0, -1.0]))
     np.testing.assert_allclose(batch[0], a, rtol=1e-5)
     with pytest.raises(ValueError, match="goal-conditioned"):
@@ -110,6 +110,37 @@ def test_policy_load_acts_outside_jax(run_dir):
         policy.load(run_dir, seed=7)
 
 
+
+def test_policy_act_drives_the_gym_env_as_training_did(run_dir):
+    """``act``'s output goes straight into our Gymnasium env and moves it as Bob's deterministic in-graph
+    episode (``rollout.bob_episode``) moved the JAX env. With ``act`` in the env's units (before) each
+    gym step moved 0.05x as far: 0.0025 instead of up to 0.05."""
+    import gymnasium
+    import jax
+
+    import asp_jax.gym  # noqa: F401  (registers the envs)
+    from asp_jax.agents import td3
+    from asp_jax.policy import restore_program_state
+    from asp_jax.rollout import bob_episode
+
+    prog, state, _ = restore_program_state(run_dir)
+    bob = jax.tree.map(lambda x: x[1], state.bob)  # seed 1 (train.seed 0)
+    init, goal = np.array([0.3, -0.2], np.float32), np.array([-0.6, 0.8], np.float32)  # 1.35 apart
+    T = prog.cfg.td3.max_steps  # 10 steps of at most 0.05: the goal stays out of reach
+    s0 = prog.env.reset(jax.random.PRNGKey(0), init=init, goal=goal)
+    traj, _, _ = bob_episode(prog.env, lambda o, _k: td3.act(prog.bob_spec, bob, o), s0, goal, T,
+                             jax.random.PRNGKey(1))
+    assert bool(np.all(traj.mask))
+    in_graph = np.asarray(traj.next_obs)  # [T, 2]
+    assert np.abs(in_graph[-1] - init).max() > 0.05  # the policy moves the point mass
+    pi = policy.load(run_dir, seed=1)
+    env = gymnasium.make("asp_jax/PointMass2D-v0")
+    obs, _ = env.reset(seed=0, options={"init": init, "goal": goal})
+    for t in range(T):
+        obs, _, terminated, truncated, _ = env.step(pi.act(obs["observation"], obs["desired_goal"]))
+        np.testing.assert_allclose(obs["observation"], in_graph[t], rtol=0, atol=1e-5, err_msg=f"step {t}")
+        assert not (terminated or truncated)
+
 def test_resume_refuses_overrides(run_dir, capsys):
     assert cli.main(["train", "--resume", str(run_dir), "--set", "td3.actor_lr=1"]) == 2
     assert "give no CONFIG" in capsys.readouterr().err
@@ -117,3 +148,61 @@ def test_resume_refuses_overrides(run_dir, capsys):
     assert "--episodes extends a run given with --resume" in capsys.readouterr().err
     assert cli.main(["train", "--resume", str(run_dir), "--episodes", "0"]) == 2
     assert "must be >= 1" in capsys.readouterr().err
+
+
+def _one_line_error(code, capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and err.startswith("asp-jax: error: "), (code, err)
+    return err
+
+
+@pytest.mark.parametrize("config", ["tiny", "configs/pendulum_td3.yaml"])
+def test_impossible_buffer_is_one_line_and_leaves_no_run_directory(config, tmp_path, capsys):
+    """10^12 transitions (TB of RAM): refused before the run directory is made. Single-task TD3 caps its
+    buffer at the run's transitions, so the Pendulum case also asks for 10^12 episodes."""
+    if config == "tiny":
+        config = tmp_path / "tiny.yaml"
+        config.write_text(TINY)
+        extra = []
+    else:
+        extra = ["--set", "train.episodes=1000000000000"]
+    out = tmp_path / "run"
+    code = cli.main(["train", str(config), "--out", str(out), "--no-progress", "--set",
+                     "td3.buffer_size=1000000000000", *extra])
+    assert "replay buffer needs" in _one_line_error(code, capsys)
+    assert not out.exists()
+
+
+CORRUPT = {  # name -> (file, bytes, or a function of the file's text)
+    "config not YAML": ("config.yaml", b"td3: [hidden: 16\n"),
+    "config binary": ("config.yaml", b"\x00\xff\xfe\x80 not text"),
+    "config a list": ("config.yaml", b"- td3\n- ppo\n"),
+    "metrics binary": ("metrics.csv", b"\x00\xff\xfe\x80 not text"),
+    "metrics truncated row": ("metrics.csv", lambda t: t[: len(t) - len(t.splitlines()[-1]) // 2 - 1]),
+    "metrics not a number": ("metrics.csv", lambda t: t.replace("\n1,8,", "\n1,eight,", 1)),
+    "metrics no header": ("metrics.csv", lambda t: "\n".join(t.splitlines()[1:]) + "\n"),
+}
+COMMANDS = {
+    "plot": lambda d: ["plot", str(d), "--out", str(d / "p")],
+    "eval": lambda d: ["eval", str(d), "--goals", "2"],
+    "render": lambda d: ["render", str(d), "--out", str(d / "v.mp4")],
+    "resume": lambda d: ["train", "--resume", str(d), "--no-progress", "--no-plots"],
+}
+# eval and render read config.yaml and the checkpoints, never metrics.csv
+CASES = [(c, cmd) for c in CORRUPT for cmd in COMMANDS if CORRUPT[c][0] == "config.yaml" or cmd in ("plot", "resume")]
+
+
+@pytest.mark.parametrize("case,command", CASES)
+def test_corrupt_run_file_is_one_line(case, command, run_dir, tmp_path, capsys):
+    run = tmp_path / "run"
+    shutil.copytree(run_dir, run)
+    name, content = CORRUPT[case]
+    path = run / name
+    if callable(content):
+        content = content(path.read_text()).encode()
+        assert content != (run_dir / name).read_bytes()
+    path.write_bytes(content)
+    before = {f: (run / f).read_bytes() for f in ("config.yaml", "metrics.csv")}
+    err = _one_line_error(cli.main(COMMANDS[command](run)), capsys)
+    assert name in err
+    assert {f: (run / f).read_bytes() for f in before} == before  # nothing rewritten
