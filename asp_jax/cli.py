@@ -174,8 +174,8 @@ def cmd_render(args) -> int:
     return 0
 
 
-BENCHES = {"env": "bench_env.py", "learner": "bench_learner.py", "learners": "validate_learners.py", "sb3": "bench_gym_vs_sb3.py",
-           "seeds": "bench_seeds.py", "program": "bench_program.py"}
+BENCHES = {"env": "bench_env.py", "learner": "bench_learner.py", "learners": "validate_learners.py",
+           "sb3": "bench_gym_vs_sb3.py", "seeds": "bench_seeds.py", "program": "bench_program.py"}
 
 
 def cmd_bench(args) -> int:
@@ -262,7 +262,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_render)
 
     p = sub.add_parser(
-        "bench", help="run a benchmark: env (MJX vs MuJoCo C), learners (vs SB3 on Pendulum), sb3 (HER vs SB3)",
+        "bench", help="run a benchmark: env (MJX vs MuJoCo C), learner (TD3 updates vs the CPU's peak), "
+                      "learners (vs SB3 on Pendulum), sb3 (HER vs SB3)",
         description="Runs bench/<script>.py; arguments after NAME go to the script (e.g. --quick, --help).",
     )
     p.add_argument("name", choices=sorted(BENCHES))

@@ -196,8 +196,7 @@ def c_worker(batches, steps: int, min_time: float, threads: int, out: str) -> No
     """MuJoCo C ``mujoco.rollout`` (bench_env.bench_c): this process imports jax but never starts it."""
     import bench_env  # imports jax but starts no backend
 
-    from asp_jax.envs import ur3e_task as task
-    from asp_jax.envs.ur3e import load_mj_model
+    from asp_jax.envs.ur3e import load_mj_model, task
 
     mj = load_mj_model()
     rows = []
@@ -247,7 +246,7 @@ def bench_warp(B: int, nstep: int, min_time: float) -> dict:
             break
     if not bool(jnp.all(jnp.isfinite(data.qpos))):
         raise RuntimeError("Warp benchmark produced non-finite qpos")
-    from asp_jax.envs import ur3e_task as task
+    from asp_jax.envs.ur3e import task
 
     phys = calls * B * nstep / elapsed
     return {"B": B, "compile_s": compile_s, "physics_steps_per_s": phys, "env_steps_per_s": phys / task.N_FRAMES,

@@ -91,7 +91,8 @@ def matmul_peak(repeats: int, hidden: int, batch: int, quick: bool) -> dict:
     x0 = jax.random.normal(jax.random.PRNGKey(2), (batch, hidden))
     g = jax.jit(lambda x: (jax.lax.fori_loop(0, reps, lambda i, y: jnp.tanh(y @ w), x),))
     med, best, _ = timed(g, (x0,), repeats)
-    out["layer"] = {"shape": [batch, hidden, hidden], "gflops": round(2 * batch * hidden * hidden * reps / best / 1e9, 1)}
+    layer_flops = 2 * batch * hidden * hidden * reps
+    out["layer"] = {"shape": [batch, hidden, hidden], "gflops": round(layer_flops / best / 1e9, 1)}
     return out
 
 
@@ -184,40 +185,42 @@ def bare_updates(prog, emitters: bool, repeats: int, num_updates: int) -> dict:
     return {"updates": num_updates, "median_s": med, "min_s": best}
 
 
-def part_updates(a, n_devices: int) -> list[dict]:
+def size_rows(a, hidden: int, batch: int, n_devices: int) -> list[dict]:
+    """The rows of one (hidden, batch): the bare loop, then the program's loops per layout and emitters."""
     rows = []
-    sizes = QUICK_SIZES if a.quick else [tuple(int(x) for x in v.split("x")) for v in a.sizes.split(",")]
-    seeds = 2 if a.quick else 5
-    for hidden, batch in sizes:
-        one = ur3e_program(hidden, batch, 1, a.quick)
-        sp = one.bob_spec
-        flops = update_flops(sp.obs_dim, sp.action_dim, hidden, sp.layers, batch, sp.policy_delay)
-        peak = matmul_peak(a.repeats, hidden, batch, a.quick)
-        n_static = one.static_updates
+    one = ur3e_program(hidden, batch, 1, a.quick)
+    sp = one.bob_spec
+    flops = update_flops(sp.obs_dim, sp.action_dim, hidden, sp.layers, batch, sp.policy_delay)
+    peak = matmul_peak(a.repeats, hidden, batch, a.quick)
 
-        def add(kind, loop, S, devices, emitters, r):
-            ups = r["updates"] / r["median_s"]
-            row = {"hidden": hidden, "batch": batch, "kind": kind, "loop": loop, "seeds": S, "devices": devices,
-                   "fusion_emitters": emitters, "updates_per_s": round(ups, 1),
-                   "updates_per_s_best": round(r["updates"] / r["min_s"], 1),
-                   "gflops": round(ups * flops / 1e9, 1), "mflop_per_update": round(flops / 1e6, 2),
-                   "peak_square_gflops": peak["square"]["gflops"], "peak_layer_gflops": peak["layer"]["gflops"],
-                   "load": load()}
-            rows.append(row)
-            print(json.dumps(row), flush=True)
+    def add(kind, loop, S, devices, emitters, r):
+        ups = r["updates"] / r["median_s"]
+        row = {"hidden": hidden, "batch": batch, "kind": kind, "loop": loop, "seeds": S, "devices": devices,
+               "fusion_emitters": emitters, "updates_per_s": round(ups, 1),
+               "updates_per_s_best": round(r["updates"] / r["min_s"], 1),
+               "gflops": round(ups * flops / 1e9, 1), "mflop_per_update": round(flops / 1e6, 2),
+               "peak_square_gflops": peak["square"]["gflops"], "peak_layer_gflops": peak["layer"]["gflops"],
+               "load": load()}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
 
-        emitter_modes = (False,) if a.quick else (False, True)
-        for emitters in emitter_modes:
-            add("bare", "update_many", 1, 1, emitters, bare_updates(one, emitters, a.repeats, n_static))
-        for S in (seeds,) if a.quick else (1, seeds):
-            for traced in (False, True):
-                prog = ur3e_program(hidden, batch, S, a.quick, traced=traced)
-                loop = "general" if traced else "block"
-                for devices in sorted({min(S, n_devices)} if a.quick else {1, min(S, n_devices)}):
-                    for emitters in emitter_modes:
-                        add("program", loop, S, devices, emitters,
-                            program_updates(prog, devices, emitters, a.repeats))
+    emitter_modes = (False,) if a.quick else (False, True)
+    for emitters in emitter_modes:
+        add("bare", "update_many", 1, 1, emitters, bare_updates(one, emitters, a.repeats, one.static_updates))
+    S = 2 if a.quick else 5
+    grid = [(S, min(S, n_devices))] if a.quick or not a.full_grid else [(1, 1), (S, 1), (S, min(S, n_devices))]
+    for seeds, devices in grid:
+        for traced in (False, True):
+            prog = ur3e_program(hidden, batch, seeds, a.quick, traced=traced)
+            for emitters in emitter_modes:
+                add("program", "general" if traced else "block", seeds, devices, emitters,
+                    program_updates(prog, devices, emitters, a.repeats))
     return rows
+
+
+def part_updates(a, n_devices: int) -> list[dict]:
+    sizes = QUICK_SIZES if a.quick else [tuple(int(x) for x in v.split("x")) for v in a.sizes.split(",")]
+    return [row for hidden, batch in sizes for row in size_rows(a, hidden, batch, n_devices)]
 
 
 # -- (b) one chunk split into parts ---------------------------------------------------------------
@@ -258,7 +261,12 @@ def piece_time(fn, args, mesh, repeats: int, emitters: bool):
     return med
 
 
-def part_profile(a, n_devices: int) -> list[dict]:
+QUICK_PROFILE = ["train.num_envs=4", "train.eval_every=8", "td3.max_steps=20", "ppo.max_steps=15", "td3.hidden=32",
+                 "ppo.hidden=32", "td3.buffer_size=4000", "td3.batch_size=16", "train.eval_goals=4",
+                 "td3.train_freq=4", "train.seeds=2"]
+
+
+def profile_config(a, path: str, n_devices: int) -> dict:
     import jax
     import jax.numpy as jnp
 
@@ -266,68 +274,67 @@ def part_profile(a, n_devices: int) -> list[dict]:
     from asp_jax import train
     from asp_jax.agents import ppo
 
-    rows = []
-    quick = ["train.num_envs=4", "train.eval_every=8", "td3.max_steps=20", "ppo.max_steps=15", "td3.hidden=32",
-             "ppo.hidden=32", "td3.buffer_size=4000", "td3.batch_size=16", "train.eval_goals=4", "td3.train_freq=4"]
-    for path in ("configs/ur3e_sparse_her.yaml", "configs/ur3e_sparse_asp.yaml"):
-        over = (quick if a.quick else []) + (["train.seeds=2"] if a.quick else [])
-        cfg = C.load(path, over)
-        devices = min(cfg.train.seeds, n_devices)
-        full = chunk_time(cfg, devices, a.repeats)
-        no_upd = chunk_time(cfg.replace(**{"td3.train_freq": 0.0}), devices, a.repeats)
-        prog, mesh, state, seeds = full["prog"], full["mesh"], full["state"], full["seeds"]
-        emitters = train.compiler_options(cfg).get("xla_cpu_use_fusion_emitters", False)
-        n_per_seed = full["updates"] // cfg.train.seeds
-        bs = prog.bob_spec.batch_size
+    cfg = C.load(path, QUICK_PROFILE if a.quick else [])
+    devices = min(cfg.train.seeds, n_devices)
+    full = chunk_time(cfg, devices, a.repeats)
+    no_upd = chunk_time(cfg.replace(**{"td3.train_freq": 0.0}), devices, a.repeats)
+    prog, mesh, state, seeds = full["prog"], full["mesh"], full["state"], full["seeds"]
+    emitters = train.compiler_options(cfg).get("xla_cpu_use_fusion_emitters", False)
+    n_per_seed = full["updates"] // cfg.train.seeds
 
-        def sampling(st, key):
-            def body(i, acc):
-                rows = prog._sample(st.buffer, jax.random.fold_in(key, i))
-                return acc + jnp.sum(rows["reward"]) + jnp.sum(rows["obs"][:, 0])
-            return jax.lax.fori_loop(0, n_per_seed, body, jnp.float32(0.0))
+    def sampling(st, key):
+        def body(i, acc):
+            rows = prog._sample(st.buffer, jax.random.fold_in(key, i))
+            return acc + jnp.sum(rows["reward"]) + jnp.sum(rows["obs"][:, 0])
+        return jax.lax.fori_loop(0, n_per_seed, body, jnp.float32(0.0))
 
-        keys = jax.vmap(jax.random.PRNGKey)(jnp.arange(cfg.train.seeds))
-        t_sample = piece_time(jax.vmap(sampling), (state, keys), mesh, a.repeats, emitters)
-        t_eval = piece_time(jax.vmap(lambda st, s: prog.evaluate(st, s, st.evaluations)), (state, seeds), mesh,
-                            a.repeats, emitters)
-        t_ppo = 0.0
-        if prog.alice_spec is not None:
-            B, T = prog.num_envs, cfg.ppo.max_steps
-            od, ad = prog.alice_spec.obs_dim, prog.alice_spec.action_dim
-            iters = prog.iterations_per_chunk
+    keys = jax.vmap(jax.random.PRNGKey)(jnp.arange(cfg.train.seeds))
+    t_sample = piece_time(jax.vmap(sampling), (state, keys), mesh, a.repeats, emitters)
+    t_eval = piece_time(jax.vmap(lambda st, s: prog.evaluate(st, s, st.evaluations)), (state, seeds), mesh,
+                        a.repeats, emitters)
+    t_ppo = 0.0
+    if prog.alice_spec is not None:
+        B, T = prog.num_envs, cfg.ppo.max_steps
+        od, ad = prog.alice_spec.obs_dim, prog.alice_spec.action_dim
 
-            def ppo_chunk(st, key):
-                alice = jax.tree.map(lambda x: x[0], st.alice)
-                z = jnp.zeros((B, T), jnp.float32)
-                batch = ppo.Rollout(obs=jax.random.normal(key, (B, T, od)), action=jnp.zeros((B, T, ad)),
-                                    log_prob=z, value=z, reward=z.at[:, -1].set(1.0),
-                                    terminal=jnp.zeros((B, T), bool).at[:, -1].set(True),
-                                    mask=jnp.ones((B, T), bool), bootstrap_value=z)
-                def body(i, al):
-                    return ppo.update(prog.alice_spec, al, batch, jax.random.fold_in(key, i))[0]
-                return jax.lax.fori_loop(0, iters, body, alice)
+        def ppo_chunk(st, key):
+            """Alice's updates of one chunk (one per iteration) on a batch of an iteration's shape."""
+            alice = jax.tree.map(lambda x: x[0], st.alice)
+            z = jnp.zeros((B, T), jnp.float32)
+            batch = ppo.Rollout(obs=jax.random.normal(key, (B, T, od)), action=jnp.zeros((B, T, ad)),
+                                log_prob=z, value=z, reward=z.at[:, -1].set(1.0),
+                                terminal=jnp.zeros((B, T), bool).at[:, -1].set(True),
+                                mask=jnp.ones((B, T), bool), bootstrap_value=z)
+            return jax.lax.fori_loop(
+                0, prog.iterations_per_chunk,
+                lambda i, al: ppo.update(prog.alice_spec, al, batch, jax.random.fold_in(key, i))[0], alice)
 
-            t_ppo = piece_time(jax.vmap(ppo_chunk), (state, keys), mesh, a.repeats, emitters)
-        t_full, t_no = full["median_s"], no_upd["median_s"]
-        t_upd = t_full - t_no
-        row = {"config": path, "seeds": cfg.train.seeds, "devices": devices, "episodes_per_chunk": cfg.train.eval_every,
-               "chunk_s": round(t_full, 2), "chunk_s_best": round(full["min_s"], 2),
-               "chunk_without_bob_updates_s": round(t_no, 2),
-               "bob_updates_s": round(t_upd - t_sample, 2), "sampling_s": round(t_sample, 2),
-               "alice_ppo_s": round(t_ppo, 2), "evaluation_s": round(t_eval, 2),
-               "rollouts_and_replay_writes_s": round(t_no - t_ppo - t_eval, 2),
-               "bob_updates": full["updates"], "program_updates_per_s": round(full["updates"] / t_full, 1),
-               "compile_s": full["compile_s"], "fusion_emitters": emitters, "load": load()}
-        rows.append(row)
-        print(json.dumps(row), flush=True)
-    return rows
+        t_ppo = piece_time(jax.vmap(ppo_chunk), (state, keys), mesh, a.repeats, emitters)
+    t_full, t_no = full["median_s"], no_upd["median_s"]
+    row = {"config": path, "seeds": cfg.train.seeds, "devices": devices, "episodes_per_chunk": cfg.train.eval_every,
+           "chunk_s": round(t_full, 2), "chunk_s_best": round(full["min_s"], 2),
+           "chunk_without_bob_updates_s": round(t_no, 2),
+           "bob_updates_s": round(t_full - t_no - t_sample, 2), "sampling_s": round(t_sample, 2),
+           "alice_ppo_s": round(t_ppo, 2), "evaluation_s": round(t_eval, 2),
+           "rollouts_and_replay_writes_s": round(t_no - t_ppo - t_eval, 2),
+           "bob_updates": full["updates"], "program_updates_per_s": round(full["updates"] / t_full, 1),
+           "compile_s": full["compile_s"], "fusion_emitters": emitters, "load": load()}
+    print(json.dumps(row), flush=True)
+    return row
+
+
+def part_profile(a, n_devices: int) -> list[dict]:
+    return [profile_config(a, path, n_devices) for path in a.configs.split(",")]
 
 
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--part", choices=("updates", "profile", "all"), default="all")
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--sizes", default=",".join(f"{h}x{b}" for h, b in SIZES), help="HIDDENxBATCH,... for --part updates")
+    p.add_argument("--sizes", default=",".join(f"{h}x{b}" for h, b in SIZES), help="HIDDENxBATCH,... (--part updates)")
+    p.add_argument("--full-grid", action="store_true", help="also 1 seed and 5 seeds on 1 device (--part updates)")
+    p.add_argument("--configs", default="configs/ur3e_sparse_her.yaml,configs/ur3e_sparse_asp.yaml",
+                   help="configs to profile (--part profile)")
     p.add_argument("--devices", type=int, default=5, help="host devices (the program's one-per-seed layout)")
     p.add_argument("--json", help="write the rows to this file")
     p.add_argument("--quick", action="store_true", help="tiny sizes, 2 seeds, 1 repeat: a smoke run")
