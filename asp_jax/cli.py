@@ -175,7 +175,8 @@ def cmd_render(args) -> int:
 
 
 BENCHES = {"env": "bench_env.py", "learner": "bench_learner.py", "learners": "validate_learners.py",
-           "sb3": "bench_gym_vs_sb3.py", "seeds": "bench_seeds.py", "program": "bench_program.py"}
+           "sb3": "bench_gym_vs_sb3.py", "seeds": "bench_seeds.py", "program": "bench_program.py",
+           "learning": "check_learning.py"}
 
 
 def cmd_bench(args) -> int:

@@ -245,8 +245,12 @@ def chunk_time(cfg, devices: int, repeats: int) -> dict:
         jax.block_until_ready(out)
         times.append(time.perf_counter() - t0)
         updates = int(np.sum(np.asarray(out["iter"]["td3_updates"])))
+    mem = compiled.memory_analysis()
+    mem = mem[0] if isinstance(mem, (list, tuple)) and mem else mem  # per device (they are alike)
+    mib = lambda name: round(getattr(mem, name, 0) / 2**20, 1) if mem is not None else None
     return {"compile_s": round(compile_s, 1), "median_s": statistics.median(times), "min_s": min(times),
-            "updates": updates, "state": state, "prog": prog, "mesh": mesh, "seeds": seeds}
+            "updates": updates, "state": state, "prog": prog, "mesh": mesh, "seeds": seeds,
+            "memory_mib": {k: mib(f"{k}_size_in_bytes") for k in ("argument", "output", "alias", "temp")}}
 
 
 def piece_time(fn, args, mesh, repeats: int, emitters: bool):
@@ -318,7 +322,8 @@ def profile_config(a, path: str, n_devices: int) -> dict:
            "alice_ppo_s": round(t_ppo, 2), "evaluation_s": round(t_eval, 2),
            "rollouts_and_replay_writes_s": round(t_no - t_ppo - t_eval, 2),
            "bob_updates": full["updates"], "program_updates_per_s": round(full["updates"] / t_full, 1),
-           "compile_s": full["compile_s"], "fusion_emitters": emitters, "load": load()}
+           "compile_s": full["compile_s"], "fusion_emitters": emitters, "memory_mib": full["memory_mib"],
+           "load": load()}
     print(json.dumps(row), flush=True)
     return row
 

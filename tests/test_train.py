@@ -3,7 +3,6 @@ resume continues exactly, mismatched checkpoints are refused."""
 
 import csv
 import dataclasses
-from pathlib import Path
 
 import jax
 import numpy as np
@@ -195,21 +194,3 @@ def test_existing_run_dir_is_not_overwritten(tmp_path):
     train.run(cfg, tmp_path / "r", progress=False, plots=False)
     with pytest.raises(train.RunError, match="already holds a run"):
         train.run(cfg, tmp_path / "r", progress=False, plots=False)
-
-
-def test_1d_point_mass_asp_with_time_rewards_learns(tmp_path):
-    """Thesis §6.5.1 in a short run: ASP with Alice's time reward, B = 1 (the thesis's sequential
-    algorithm), 200 episodes. Bob's evaluation success on 50 goals rises well above the untrained policy's
-    (measured here: untrained 0.08 / 0.14 / 0.16, after 200 episodes 0.44 / 0.50 / 0.82)."""
-    cfg = C.load(Path(__file__).parent.parent / "configs" / "pointmass_1d_time.yaml", [
-        "train.num_envs=1", "train.episodes=200", "train.eval_every=100", "train.seeds=3", "td3.hidden=64",
-        "ppo.hidden=64", "train.eval_goals=50"])
-    prog = Program.build(cfg)
-    seeds = train.seed_array(cfg)
-    state = jax.jit(jax.vmap(prog.init))(seeds)
-    untrained = jax.jit(jax.vmap(lambda s, sd: prog.evaluate(s, sd, jax.numpy.int32(0))))(state, seeds)
-    before = float(np.mean(untrained["success"]))
-    summary = train.run(cfg, tmp_path / "pm1d", progress=False, plots=False)
-    after = summary["final_eval_success_mean"]
-    assert before < 0.25, before
-    assert after >= 0.4 and after >= before + 0.25, (before, after)

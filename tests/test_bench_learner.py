@@ -1,0 +1,45 @@
+"""bench/bench_learner.py: the FLOP count by hand, and a smoke run of its update-phase part (numbers are
+not checked, only that every row is there and sensible)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "bench" / "bench_learner.py"
+
+
+def _module():
+    spec = importlib.util.spec_from_file_location("bench_learner", SCRIPT)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_update_flops_by_hand():
+    b = _module()
+    # obs 3, action 1, one hidden layer of 4, batch 2: actor 2*2*(3*4 + 4*1) = 64, critic 2*2*(4*4 + 4*1) = 80
+    f_a, f_c = 64.0, 80.0
+    assert b.update_flops(3, 1, 4, 1, 2, policy_delay=1) == pytest.approx(f_a + 8 * f_c + 3 * f_a + 2 * f_c)
+    assert b.update_flops(3, 1, 4, 1, 2, policy_delay=2) == pytest.approx(f_a + 8 * f_c + (3 * f_a + 2 * f_c) / 2)
+    # the UR3e at Table 7.2's sizes: ~106 MFLOP per update
+    assert b.update_flops(19, 5, 256, 2, 64, 2) == pytest.approx(105.8e6, rel=1e-3)
+
+
+def test_quick_update_phase_rows(tmp_path):
+    out = tmp_path / "learner.json"
+    r = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--part", "updates", "--json", str(out)],
+                       capture_output=True, text=True, cwd=ROOT, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = json.loads(out.read_text())["updates"]
+    assert [(x["kind"], x["loop"]) for x in rows] == [("bare", "update_many"), ("program", "block"),
+                                                     ("program", "general")]
+    for x in rows:
+        assert x["updates_per_s"] > 0 and x["gflops"] > 0 and x["peak_square_gflops"] > 0
+    assert rows[1]["seeds"] == 2 and rows[1]["devices"] == 2
