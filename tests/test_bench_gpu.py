@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from tests import _bench
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "bench" / "bench_gpu.py"
 PARTS = ("a_env", "b_program", "c_sweep", "d_fast", "e_correctness")
@@ -115,12 +117,7 @@ def test_a_part_past_its_budget_is_killed_and_marked(tmp_path):
 
 
 def _module():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("bench_gpu", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return _bench.load("bench_gpu")
 
 
 def test_diff_and_targets_by_hand():

@@ -3,7 +3,6 @@ not checked, only that every row is there and sensible)."""
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import subprocess
 import sys
@@ -11,15 +10,14 @@ from pathlib import Path
 
 import pytest
 
+from tests import _bench
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "bench" / "bench_learner.py"
 
 
 def _module():
-    spec = importlib.util.spec_from_file_location("bench_learner", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return _bench.load("bench_learner")
 
 
 def test_update_flops_by_hand():

@@ -3,7 +3,6 @@ for a test). Numbers are not checked, only that every part runs and reports what
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import subprocess
 import sys
@@ -11,15 +10,14 @@ from pathlib import Path
 
 import pytest
 
+from tests import _bench
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "bench" / "bench_gym_vs_sb3.py"
 
 
 def _module():
-    spec = importlib.util.spec_from_file_location("bench_gym_vs_sb3", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return _bench.load("bench_gym_vs_sb3")
 
 
 def test_curve_and_time_to_threshold():
