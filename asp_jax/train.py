@@ -73,8 +73,14 @@ def default_run_dir(cfg: C.Config) -> Path:
 
 def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots: bool = True,
         devices: int | None = None, seeds: list[int] | None = None, init_hook=None,
-        split_episodes: bool = False, traced_train_freq: bool = False) -> dict:
+        split_episodes: bool = False, traced_train_freq: bool = False, progress_fn=None) -> dict:
     """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary.
+
+    ``progress_fn(info) -> bool | None`` is called after every chunk (as Brax's ``progress_fn``) with
+    ``info = {"chunk", "episodes", "env_steps", "wall_time", "compile_seconds", "eval_success", "rows"}``
+    (``eval_success``: one value per seed; ``rows``: this chunk's metrics rows). Returning ``False`` stops
+    the run after that chunk, with a checkpoint, so ``resume`` can continue it; the summary then says
+    ``"stopped_early": true``.
 
     ``devices``: how many of jax's devices the seed axis is split over (None: all; see ``sharding.train_mesh``);
     the result does not depend on it (tested). ``seeds`` and ``init_hook(state, prog) -> state`` are for
@@ -104,11 +110,12 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
     else:
         seeds = place(seed_array(cfg), mesh)
     state = init_state(prog, mesh, seeds, init_hook)
-    return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots, mesh=mesh)
+    return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots, mesh=mesh,
+                 progress_fn=progress_fn)
 
 
 def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: int | None = None,
-           split_episodes: bool = False, episodes: int | None = None) -> dict:
+           split_episodes: bool = False, episodes: int | None = None, progress_fn=None) -> dict:
     """Continues the run in ``run_dir`` from its latest checkpoint. ``episodes`` (per seed) extends (or
     shortens, down to what the checkpoint holds) the run; nothing else of the saved config can change.
     The program does not depend on the episode total beyond the number of chunks, so a run extended
@@ -142,7 +149,7 @@ def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: in
         if episodes is not None:
             atomic_write_text(cfg_path, C.dump(cfg))
     return _loop(prog, state, seeds, run_dir, start_chunk=chunk, progress=progress, plots=plots,
-                 wall_offset=float(meta.get("wall_time", 0.0)), mesh=mesh)
+                 wall_offset=float(meta.get("wall_time", 0.0)), mesh=mesh, progress_fn=progress_fn)
 
 
 def seed_array(cfg: C.Config) -> jax.Array:
@@ -242,7 +249,7 @@ def compile_chunk(prog, state, seeds, mesh=None):
 
 
 def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, plots: bool,
-          wall_offset: float = 0.0, mesh=None) -> dict:
+          wall_offset: float = 0.0, mesh=None, progress_fn=None) -> dict:
     cfg = prog.cfg
     main = is_main_process()
     compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
@@ -254,16 +261,23 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
     bar = _Progress(progress and main, total=cfg.train.episodes, done=start_chunk * cfg.train.eval_every,
                     label=cfg.name)
     last_eval = None
+    stopped = False
     ckpt_every = cfg.train.checkpoint_every
     for c in range(start_chunk, prog.num_chunks):
         state, out = compiled(state, seeds)
         out = fetch(out)
         wall = wall_offset + time.perf_counter() - t_start
+        new_rows = chunk_rows(out, seeds_np, wall)
         if main:
-            rows += chunk_rows(out, seeds_np, wall)
+            rows += new_rows
             _write_rows(out_dir / "metrics.csv", rows)
             _write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
-        last = c + 1 == prog.num_chunks
+        if progress_fn is not None:
+            info = {"chunk": c + 1, "episodes": (c + 1) * cfg.train.eval_every, "wall_time": wall,
+                    "env_steps": np.asarray(out["env_steps"]), "compile_seconds": compile_s,
+                    "eval_success": np.asarray(out["eval"]["success"]), "rows": new_rows}
+            stopped = progress_fn(info) is False
+        last = c + 1 == prog.num_chunks or stopped
         if last or (ckpt_every and (c + 1) % ckpt_every == 0):
             checkpoint.save(out_dir, c + 1, state, {"chunk": c + 1, "config": C.to_dict(cfg), "wall_time": wall})
         # env steps of Bob and Alice, all seeds, since this process started
@@ -271,12 +285,16 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
         last_eval = np.asarray(out["eval"]["success"])
         rate = steps_run / max(time.perf_counter() - t_start, 1e-9)
         bar.update(cfg.train.eval_every, last_eval, rate)
+        if stopped:
+            break
     bar.close()
     run_s = time.perf_counter() - t_start
     if not main:
         return {"name": cfg.name, "run_dir": str(out_dir), "process_index": jax.process_index()}
     summary = _summary(cfg, out_dir, rows, compile_s, run_s, steps_run)
     summary["devices"] = 1 if mesh is None else mesh.size
+    if stopped:
+        summary["stopped_early"] = True
     atomic_write_json(out_dir / "summary.json", summary)
     if plots:
         summary["plots"] = _plots(out_dir)

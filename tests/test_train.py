@@ -144,24 +144,20 @@ def _strip_wall(rows):
     return [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]
 
 
-def test_resume_continues_exactly_and_refuses_changed_config(tmp_path, monkeypatch):
+def test_resume_continues_exactly_and_refuses_changed_config(tmp_path):
     cfg = tiny(**VARIANTS["asp_sparse_window_hindsight"], **{"train.episodes": 24})
     train.run(cfg, tmp_path / "full", progress=False, plots=False)
 
-    # Interrupt after the first chunk (as a killed process would), then resume.
-    real_loop = train._loop
+    # Stop after the first chunk through the host loop's progress callback, then resume.
+    seen = []
 
-    def stop_after_one(prog, state, seeds, out_dir, start_chunk, **kw):
-        num = type(prog).num_chunks
-        monkeypatch.setattr(type(prog), "num_chunks", property(lambda self: start_chunk + 1))
-        try:
-            return real_loop(prog, state, seeds, out_dir, start_chunk, **kw)
-        finally:
-            monkeypatch.setattr(type(prog), "num_chunks", num)
+    def stop_after_one(info):
+        seen.append(info)
+        return False
 
-    monkeypatch.setattr(train, "_loop", stop_after_one)
-    train.run(cfg, tmp_path / "cut", progress=False, plots=False)
-    monkeypatch.setattr(train, "_loop", real_loop)
+    s = train.run(cfg, tmp_path / "cut", progress=False, plots=False, progress_fn=stop_after_one)
+    assert s["stopped_early"] and s["episodes"] == 8 and len(seen) == 1
+    assert seen[0]["episodes"] == 8 and seen[0]["eval_success"].shape == (2,) and len(seen[0]["rows"]) == 2
     assert len(read_metrics(tmp_path / "cut")) == 2
     train.resume(tmp_path / "cut", progress=False, plots=False)
     assert _strip_wall(read_metrics(tmp_path / "cut")) == _strip_wall(read_metrics(tmp_path / "full"))
