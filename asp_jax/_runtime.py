@@ -8,7 +8,8 @@ Imported first by ``asp_jax/__init__.py``.
   jaxlib no longer knows the flag (0.11 and later); the trainer turns them back on per program where
   they help (``train.compiler_options``).
 - A persistent compilation cache (``JAX_COMPILATION_CACHE_DIR``, default ``~/.cache/asp_jax/jax``)
-  so a second run of the same program skips compilation; set it to an empty string to disable.
+  so a second run of the same program skips compilation; set it to an empty string to disable. Not at
+  import: ``configure_cache`` runs when the trainer builds a program (``train.build_sharded``).
 - MJX prints two lines at import when NVIDIA Warp is absent (it is optional); we import it quietly.
 - jaxlib 0.10.x / 0.11.0 deadlock on CPU when several *batched* LAPACK QR calls run at once: each
   kernel (``lapack_*geqrf_ffi`` / ``*orgqr_ffi``) fans its batch out to XLA's intra-op thread pool
@@ -63,12 +64,14 @@ def _backend_initialised() -> bool:
 
 
 def configure_cache() -> None:
+    """Points jax's persistent compilation cache at ``JAX_COMPILATION_CACHE_DIR`` (default
+    ``~/.cache/asp_jax/jax``; empty: off). Idempotent."""
     cache = os.environ.get("JAX_COMPILATION_CACHE_DIR")
     if cache is None:
         cache = os.path.join(os.path.expanduser("~"), ".cache", "asp_jax", "jax")
     if not cache:
         return
-    import jax
+    import jax  # here, not at the top: this module runs before jax is imported
 
     jax.config.update("jax_compilation_cache_dir", cache)
     # Cache every program that took noticeable time to compile, not only >1 s ones.

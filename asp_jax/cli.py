@@ -75,10 +75,10 @@ def _start_devices(args, seeds: int) -> None:
 
 
 def _saved_seeds(run_dir: Path) -> int:
-    from asp_jax import config as C
+    from asp_jax import rundir
 
     try:
-        return C.load(Path(run_dir) / "config.yaml").train.seeds
+        return rundir.read_config(run_dir).train.seeds
     except UserError:
         return 1  # resume() reports the problem
 
@@ -149,9 +149,9 @@ def cmd_envs(args) -> int:
 
 
 def cmd_eval(args) -> int:
-    from asp_jax import evaluate
+    from asp_jax import eval_cmd
 
-    evaluate.main(args.run_dir, episodes=args.goals, out_json=args.json)
+    eval_cmd.main(args.run_dir, episodes=args.goals, out_json=args.json)
     return 0
 
 

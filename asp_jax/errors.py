@@ -7,3 +7,7 @@ class UserError(Exception):
 
 class RunFileError(UserError, ValueError):
     """A run directory's file (``metrics.csv``, ``config.yaml``) that is not as the trainer writes it."""
+
+
+class RunError(UserError):
+    """A run that cannot start or continue (existing directory, mismatched checkpoint): one line."""

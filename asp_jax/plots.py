@@ -1,13 +1,13 @@
 """Figures of training runs (SPEC §4 outputs; thesis Figs 6.2, 6.3, 7.1-7.3, 7.7, 7.8).
 
-Reads only a run directory's files (``config.yaml``, ``metrics.csv``, ``curriculum/goals_*.npz``), never
-the trainer, so it works on finished, running and copied runs alike:
+Reads only a run directory's files (``config.yaml``, ``metrics.csv``, ``curriculum/goals_*.npz``, their
+layout from ``asp_jax.rundir``), never the trainer, so it works on finished, running and copied runs alike:
 
 - success curves: evaluation success (20 goals from home, deterministic Bob) against episodes per seed
-  and against Bob's env steps per seed; Bob's training success; Alice's episode length (ASP runs);
-  the evaluation return of single-task runs. Each curve is the mean over seeds of per-seed moving
-  averages over 5 evaluations (centred; the thesis smooths over 5), the band ±1 std over seeds
-  (population std, 0 for one seed), the raw per-evaluation mean drawn faintly behind.
+  and against Bob's env steps per seed; Bob's training success; Alice's episode length (ASP runs).
+  Each curve is the mean over seeds of per-seed moving averages over 5 evaluations (centred; the
+  thesis smooths over 5), the band ±1 std over seeds (population std, 0 for one seed), the raw
+  per-evaluation mean drawn faintly behind.
 - the curriculum (Figs 6.3, 7.3, 7.7): the goals Alice proposed, green where Bob reached them and red
   where he did not, in frames of 1000 episodes; 1-D goals as goal against episode, 2-D goals one panel
   per frame, 3-D goals a top (x-y) and a side (x-z) view per frame.
@@ -27,21 +27,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
 from asp_jax.errors import RunFileError
+from asp_jax.rundir import METRIC_COLUMNS, curriculum_files, read_config_dict
 
-COLUMNS = (
-    "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
-    "alice_ep_len", "bob_ep_len", "alice_window", "eval_return", "td3_critic_loss", "td3_actor_loss",
-    "td3_q", "ppo_loss", "ppo_entropy",
-)
-REQUIRED = ("seed", "episode", "env_steps")
-EVAL = ("eval_success", "eval_return")  # one of them: curriculum runs write both, single-task runs the return
+COLUMNS = tuple(METRIC_COLUMNS)
+REQUIRED = ("seed", "episode", "env_steps", "eval_success")
 SMOOTH = 5  # evaluations in the moving average (thesis)
 REACHED, MISSED = "#1a9641", "#d7191c"
 DPI = 120
@@ -75,27 +70,6 @@ class Run:
 # Loading
 
 
-def _read_config(path: Path) -> dict:
-    """The resolved config as a plain dict; validated through ``asp_jax.config`` when it still loads."""
-    cfg_path = path / "config.yaml"
-    if not cfg_path.is_file():
-        return {}
-    from asp_jax import config
-
-    try:
-        return config.to_dict(config.load(cfg_path))
-    except Exception as err:  # an older/newer schema must not stop us from plotting its metrics
-        try:
-            data = yaml.safe_load(cfg_path.read_bytes().decode())
-        except (UnicodeDecodeError, yaml.YAMLError):
-            data = None
-        if not isinstance(data, dict):  # not a schema question: the file is corrupt
-            raise RunFileError(str(err)) from None
-        warnings.warn(f"{cfg_path}: not a valid config for this version ({err}); reading it as plain YAML",
-                      stacklevel=3)
-        return data
-
-
 def _read_metrics(csv_path: Path) -> dict[str, np.ndarray]:
     if not csv_path.is_file():
         raise FileNotFoundError(f"{csv_path}: no metrics.csv, so {csv_path.parent} is not a run directory "
@@ -110,8 +84,6 @@ def _read_metrics(csv_path: Path) -> dict[str, np.ndarray]:
         raise RunFileError(f"{csv_path}: empty file, expected a header row with {', '.join(COLUMNS)}")
     header = [h.strip() for h in header]
     missing = [c for c in REQUIRED if c not in header]
-    if not any(c in header for c in EVAL):
-        missing.append(" or ".join(EVAL))
     if missing:
         raise RunFileError(f"{csv_path}: missing column(s) {', '.join(missing)}; header is {header}")
     rows = []
@@ -137,7 +109,7 @@ def load_run(path: str | Path, label: str | None = None) -> Run:
     if not path.is_dir():
         raise FileNotFoundError(f"{path}: run directory does not exist")
     cols = _read_metrics(path / "metrics.csv")
-    cfg = _read_config(path)
+    cfg = read_config_dict(path)
     seeds = np.unique(cols["seed"][np.isfinite(cols["seed"])])
     episodes = np.unique(cols["episode"][np.isfinite(cols["episode"])])
     si = np.searchsorted(seeds, cols["seed"])
@@ -264,7 +236,7 @@ def _curve_figure(runs: list[Run], column: str, out: Path, *, title: str, ylabel
 
 def load_curriculum(path: Path) -> dict[str, np.ndarray] | None:
     """All ``curriculum/goals_*.npz`` chunks of a run in episode order; None if there are none."""
-    files = sorted((path / "curriculum").glob("goals_*.npz"))
+    files = curriculum_files(path)
     if not files:
         return None
     parts: dict[str, list[np.ndarray]] = {"episode": [], "goal": [], "success": [], "from_alice": []}
@@ -430,8 +402,6 @@ def plot_runs(run_dirs: list[Path], out_dir: Path, *, curriculum_seed: int = 0,
                       title="Alice's episode length (asymmetric self-play runs)",
                       ylabel="Alice's mean episode length (env steps)", extra="alice_window",
                       extra_label="Alice's time limit (window, mean over slots)"),
-        _curve_figure(runs, "eval_return", out_dir / "eval_return.png",
-                      title="Evaluation return (single-task runs)", ylabel="return per episode"),
     ]
     for r in runs:
         written.append(curriculum_figure(r, out_dir / f"curriculum_{_slug(r.label)}.png",
@@ -441,22 +411,20 @@ def plot_runs(run_dirs: list[Path], out_dir: Path, *, curriculum_seed: int = 0,
 
 
 def summary_table(run_dirs: list[Path]) -> list[dict]:
-    """Per run: final evaluation success (and return) mean/std over seeds, at each seed's last evaluation."""
+    """Per run: final evaluation success mean/std over seeds, at each seed's last evaluation."""
     rows = []
     for r in load_runs([Path(p) for p in run_dirs]):
         row: dict = {"label": r.label, "run_dir": str(r.path), "env": r.env, "curriculum": r.curriculum,
                      "seeds": r.n_seeds}
-        # each seed's last evaluation with a finite success (or return, for single-task runs)
-        main = "eval_success" if np.isfinite(r.table["eval_success"]).any() else "eval_return"
-        for col, key in (("eval_success", "eval_success"), ("eval_return", "eval_return"),
-                         ("env_steps", main), ("episode", main)):
+        # each seed's last evaluation with a finite success
+        for col in ("eval_success", "env_steps", "episode"):
             last = np.full(r.n_seeds, np.nan)
             for s in range(r.n_seeds):
-                idx = np.flatnonzero(np.isfinite(r.table[key][s]) & np.isfinite(r.table[col][s]))
+                idx = np.flatnonzero(np.isfinite(r.table["eval_success"][s]) & np.isfinite(r.table[col][s]))
                 if len(idx):
                     last[s] = r.table[col][s, idx[-1]]
             mean, std = (float(v[0]) for v in _nanstats(last[:, None]))
-            if col in ("eval_success", "eval_return"):
+            if col == "eval_success":
                 row[f"{col}_mean"], row[f"{col}_std"] = mean, std
             else:
                 row[col] = mean

@@ -14,22 +14,21 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from asp_jax import render, rundir, train
+from asp_jax.agents import ppo, td3
+from asp_jax.curricula import asp
+from asp_jax.envs.ur3e import task as ur3e_task
 from asp_jax.errors import UserError
+from asp_jax.rollout import bob_episode
 
 
 def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, key: int = 0) -> tuple[list, object]:
-    from asp_jax.agents import ppo, td3
-    from asp_jax.curricula import asp
-    from asp_jax.policy import restore_program_state
-    from asp_jax.rollout import bob_episode
-
-    prog, state, _ = restore_program_state(run_dir)
-    cfg, env = prog.cfg, prog.env
+    cfg = rundir.read_config(run_dir)
     if cfg.env.name != "ur3e":
         raise UserError(f"{run_dir}: render draws the UR3e arm; this run trained {cfg.env.name!r}")
-    i = 0 if seed is None else seed - cfg.train.seed
-    if not 0 <= i < cfg.train.seeds:
-        raise UserError(f"{run_dir}: no seed {seed} in this run")
+    i = 0 if seed is None else rundir.seed_index(cfg, seed, run_dir)
+    prog, state, _ = train.restore(run_dir)
+    env = prog.env
     bob = jax.tree.map(lambda x: x[i], state.bob)
     alice = None if state.alice is None else jax.tree.map(lambda x: x[i, 0], state.alice)
     home = env.home_init()
@@ -67,9 +66,6 @@ def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, 
 
 
 def render_run(run_dir: Path, out: Path, episodes: int = 4, seed: int | None = None, fps: int = 10) -> Path:
-    from asp_jax import render
-    from asp_jax.envs.ur3e import task as ur3e_task
-
     eps, _ = collect_episodes(Path(run_dir), episodes, seed)
     try:
         return render.render_trajectories(ur3e_task.model_path(), eps, out, fps=fps)

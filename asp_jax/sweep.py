@@ -31,7 +31,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from asp_jax import config as C
-from asp_jax.errors import UserError
+from asp_jax import rundir, train
+from asp_jax.errors import RunError, UserError
 from asp_jax.files import atomic_write_json, atomic_write_text
 
 
@@ -124,11 +125,9 @@ def _set_traced(state, prog, values: list[dict]):
 
 def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", rng_seed: int = 0,
         rank_last: int = 3, progress: bool = True) -> dict:
-    from asp_jax import train
-
     out_dir = Path(out_dir)
     if (out_dir / "trials.csv").exists():
-        raise train.RunError(f"{out_dir}: already holds a sweep; use another --out")
+        raise RunError(f"{out_dir}: already holds a sweep; use another --out")
     if cfg.curriculum.name == "none":
         raise UserError("sweep needs a curriculum run (random, asp or her), not curriculum none")
     space = space_for(cfg, space_name)
@@ -150,7 +149,7 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
                   traced_train_freq=any(p.field == "td3.train_freq" and p.traced for p in space))
         atomic_write_json(out_dir / f"group_{g}" / "trials.json",
                           [{"trial": i, "seed": cfg.train.seed + i, **values[i]} for i in idx])
-        rows = train._read_rows(out_dir / f"group_{g}" / "metrics.csv")
+        rows = rundir.read_rows(out_dir / f"group_{g}")
         for i in idx:
             ev = [r["eval_success"] for r in rows if r["seed"] == cfg.train.seed + i]
             results.append({"trial": i, "seed": cfg.train.seed + i, "group": g, **values[i],

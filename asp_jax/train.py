@@ -1,16 +1,11 @@
-"""The host loop: compiles the program once, runs it chunk by chunk, and between chunks logs metrics,
-writes the curriculum, checkpoints and updates the progress bar.
+"""The host loop (thesis Algorithm 1's outer loop): compiles the program once, runs it chunk by chunk, and
+between chunks writes metrics, the curriculum and checkpoints into the run directory (``asp_jax.rundir``)
+and calls the caller's ``progress_fn`` (the CLI's progress bar and TensorBoard, sweeps and benchmarks).
 
-Run directory (``asp-jax train CONFIG --out DIR``)::
-
-    config.yaml            the resolved config (what ``--resume`` runs)
-    versions.json          package versions and the machine
-    metrics.csv            one row per seed and evaluation (columns: ``METRIC_COLUMNS``)
-    curriculum/goals_<first episode>.npz   per chunk: episode [E], goal [S, E, goal_dim], success [S, E],
-                           from_alice [S, E]
-    checkpoints/<chunk>/   orbax checkpoints (state and meta)
-    summary.json           final results
-    plots/                 figures (``asp-jax plot``)
+Public API: ``run(cfg, out_dir, progress_fn=...)``, ``resume(run_dir, ...)``, ``restore(run_dir)`` (the
+program and state of a run's latest checkpoint, for ``eval``, ``render`` and ``policy.load``), and the
+pieces a benchmark composes: ``build_sharded``, ``place``, ``seed_array``, ``init_state``,
+``compile_chunk``, ``compiler_options``.
 
 Resume: ``resume(DIR)`` restores the latest checkpoint, drops the metric rows and curriculum files
 written after it, and continues; the result equals an uninterrupted run (tested). ``resume(DIR,
@@ -19,8 +14,7 @@ episodes=M)`` (``asp-jax train --resume DIR --episodes M``) extends a run to M e
 
 from __future__ import annotations
 
-import csv
-import io
+import dataclasses
 import json
 import math
 import platform
@@ -30,25 +24,17 @@ from importlib import metadata
 from pathlib import Path
 
 import jax
-import jax.numpy as jnp
 import numpy as np
+from jax.experimental import multihost_utils
+from jax.sharding import NamedSharding
+from jax.sharding import PartitionSpec as P
 
-from asp_jax import _runtime, checkpoint, replay, sharding
+from asp_jax import _runtime, replay, rundir, sharding
 from asp_jax import config as C
-from asp_jax.errors import UserError
-from asp_jax.files import atomic_save_npz, atomic_write_json, atomic_write_text, read_text
+from asp_jax.errors import RunError
+from asp_jax.program import Program, bob_example
 
-METRIC_COLUMNS = [
-    "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
-    "alice_ep_len", "bob_ep_len", "alice_window", "eval_return", "td3_critic_loss", "td3_actor_loss", "td3_q",
-    "ppo_loss", "ppo_entropy", "eval_time_to_goal", "eval_final_distance", "alice_reward", "td3_updates",
-    "ppo_value_loss",
-]
 PACKAGES = ["asp_jax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "brax", "optax", "flax", "chex", "orbax-checkpoint"]
-
-
-class RunError(UserError):
-    """A run that cannot start or continue (existing directory, mismatched checkpoint): one line."""
 
 
 def versions() -> dict:
@@ -88,25 +74,18 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
     when the hook writes per-seed ``train_freq`` values); such a run is marked in ``sweep_group.json`` and
     cannot be resumed."""
     if cfg.curriculum.name == "none":
-        from asp_jax import train_single
-
-        out_dir = Path(out_dir or default_run_dir(cfg))
-        train_single.check_memory(cfg, cfg.train.seeds)  # before the run directory exists
-        _prepare_dir(out_dir, cfg)
-        return train_single.train_single(cfg, out_dir, cfg.train.seeds)
+        raise RunError(rundir.SINGLE_TASK)
     out_dir = Path(out_dir or default_run_dir(cfg))
-    from asp_jax.program import bob_example
-
     prog, mesh = build_sharded(cfg, devices, split_episodes, traced_train_freq)
     # before the run directory exists: a buffer that cannot fit leaves nothing behind
     replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds // jax.process_count())
-    _prepare_dir(out_dir, cfg, write=is_main_process())
+    rundir.create(out_dir, cfg, versions(), write=is_main_process())
     if seeds is not None:
         if len(seeds) != cfg.train.seeds:
             raise ValueError(f"{len(seeds)} seeds given for train.seeds = {cfg.train.seeds}")
         if is_main_process():
-            atomic_write_json(out_dir / "sweep_group.json", {"seeds": [int(s) for s in seeds]})
-        seeds = place(jnp.asarray(seeds, jnp.int32), mesh)
+            rundir.write_json(out_dir, "sweep_group.json", {"seeds": [int(s) for s in seeds]})
+        seeds = place(np.asarray(seeds, np.int32), mesh)
     else:
         seeds = place(seed_array(cfg), mesh)
     state = init_state(prog, mesh, seeds, init_hook)
@@ -121,39 +100,40 @@ def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: in
     The program does not depend on the episode total beyond the number of chunks, so a run extended
     from N to M episodes equals a run of M episodes (tested)."""
     run_dir = Path(run_dir)
-    cfg_path = run_dir / "config.yaml"
-    if not cfg_path.is_file():
-        raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
-    cfg = C.load(cfg_path, None if episodes is None else {"train.episodes": episodes})
-    if (run_dir / "sweep_group.json").exists():
+    cfg = rundir.read_config(run_dir, None if episodes is None else {"train.episodes": episodes})
+    if rundir.is_sweep_group(run_dir):
         raise RunError(f"{run_dir}: a group of an 'asp-jax sweep' (per-trial hyperparameters) cannot be resumed")
-    if cfg.curriculum.name == "none":
-        raise RunError(f"{run_dir}: resuming single-task runs (curriculum none) is not supported")
     prog, mesh = build_sharded(cfg, devices, split_episodes)
     seeds = place(seed_array(cfg), mesh)
     like = jax.eval_shape(jax.vmap(prog.init), seeds)
     like = jax.tree.map(lambda x, sh: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sh), like,
                         sharding.leading_axis_sharding(mesh, like))
-    try:
-        state, meta = checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg),
-                                         ignore=("train.episodes",) if episodes is not None else ())
-    except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
-        raise RunError(str(e)) from None
+    state, meta = rundir.restore_checkpoint(run_dir, like, cfg, any_episodes=episodes is not None)
     chunk = int(meta["chunk"])
     episodes_done = chunk * cfg.train.eval_every
     if chunk > prog.num_chunks:
         raise RunError(f"{run_dir}: --episodes {cfg.train.episodes} is fewer than the {episodes_done} episodes "
                        f"per seed its checkpoint {chunk} already holds")
     if is_main_process():
-        _truncate_outputs(run_dir, episodes_done)
+        rundir.truncate(run_dir, episodes_done)
         if episodes is not None:
-            atomic_write_text(cfg_path, C.dump(cfg))
+            rundir.write_config(run_dir, cfg)
     return _loop(prog, state, seeds, run_dir, start_chunk=chunk, progress=progress, plots=plots,
                  wall_offset=float(meta.get("wall_time", 0.0)), mesh=mesh, progress_fn=progress_fn)
 
 
-def seed_array(cfg: C.Config) -> jax.Array:
-    return jnp.arange(cfg.train.seeds, dtype=jnp.int32) + cfg.train.seed
+def restore(run_dir: Path) -> tuple[Program, object, int]:
+    """(Program, vmapped SeedState on the default device, checkpoint chunk) of a run's latest checkpoint."""
+    cfg = rundir.read_config(run_dir)
+    _runtime.configure_cache()
+    prog = Program.build(cfg)
+    state, meta = rundir.restore_checkpoint(run_dir, jax.eval_shape(jax.vmap(prog.init), seed_array(cfg)), cfg)
+    return prog, state, int(meta["chunk"])
+
+
+def seed_array(cfg: C.Config) -> np.ndarray:
+    """The run's [S] seed values (``rundir.seed_ids``), to ``place`` on a mesh."""
+    return rundir.seed_ids(cfg)
 
 
 def is_main_process() -> bool:
@@ -167,13 +147,7 @@ def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = Fal
     over the devices left over. The episode split gives the same results (tested) but XLA's partitioner
     adds collectives inside the rollouts: 8x slower than one device for the UR3e on CPU (bench/README.md),
     so it is off by default."""
-    import dataclasses
-
-    from jax.sharding import NamedSharding
-    from jax.sharding import PartitionSpec as P
-
-    from asp_jax.program import Program
-
+    _runtime.configure_cache()
     prog = dataclasses.replace(Program.build(cfg), traced_train_freq=traced_train_freq)
     mesh = sharding.train_mesh(cfg.train.seeds, cfg.train.num_envs, devices, split_episodes=split_episodes)
     if mesh.shape["batch"] > 1:
@@ -200,20 +174,8 @@ def place(x, mesh):
 def fetch(tree):
     """Host (NumPy) copy of a sharded pytree; gathers the other processes' shards in a multi-process run."""
     if jax.process_count() > 1:
-        from jax.experimental import multihost_utils
-
         return multihost_utils.process_allgather(tree, tiled=True)
     return jax.device_get(tree)
-
-
-def _prepare_dir(out_dir: Path, cfg: C.Config, write: bool = True) -> None:
-    if (out_dir / "metrics.csv").exists() or (out_dir / "checkpoints").exists():
-        raise RunError(f"{out_dir}: already holds a run; use --resume {out_dir} or another --out")
-    if not write:
-        return
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out_dir / "config.yaml", C.dump(cfg))
-    atomic_write_json(out_dir / "versions.json", versions())
 
 
 def compiler_options(cfg: C.Config) -> dict:
@@ -254,7 +216,7 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
     main = is_main_process()
     compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
     seeds_np = np.asarray(fetch(seeds))
-    rows = _read_rows(out_dir / "metrics.csv") if main else []
+    rows = rundir.read_rows(out_dir) if main else []
     steps_at_start = int(sum(np.sum(x) for x in fetch((state.env_steps, state.alice_env_steps))))
     t_start = time.perf_counter()
     steps_run = 0
@@ -267,11 +229,11 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
         state, out = compiled(state, seeds)
         out = fetch(out)
         wall = wall_offset + time.perf_counter() - t_start
-        new_rows = chunk_rows(out, seeds_np, wall)
+        new_rows = rundir.chunk_rows(out, seeds_np, wall)
         if main:
             rows += new_rows
-            _write_rows(out_dir / "metrics.csv", rows)
-            _write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
+            rundir.write_rows(out_dir, rows)
+            rundir.write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
         if progress_fn is not None:
             info = {"chunk": c + 1, "episodes": (c + 1) * cfg.train.eval_every, "wall_time": wall,
                     "env_steps": np.asarray(out["env_steps"]), "compile_seconds": compile_s,
@@ -279,7 +241,7 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
             stopped = progress_fn(info) is False
         last = c + 1 == prog.num_chunks or stopped
         if last or (ckpt_every and (c + 1) % ckpt_every == 0):
-            checkpoint.save(out_dir, c + 1, state, {"chunk": c + 1, "config": C.to_dict(cfg), "wall_time": wall})
+            rundir.save_checkpoint(out_dir, c + 1, state, cfg, wall)
         # env steps of Bob and Alice, all seeds, since this process started
         steps_run = int(np.sum(out["env_steps"]) + np.sum(out["alice_env_steps"])) - steps_at_start
         last_eval = np.asarray(out["eval"]["success"])
@@ -295,87 +257,10 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
     summary["devices"] = 1 if mesh is None else mesh.size
     if stopped:
         summary["stopped_early"] = True
-    atomic_write_json(out_dir / "summary.json", summary)
+    rundir.write_json(out_dir, "summary.json", summary)
     if plots:
         summary["plots"] = _plots(out_dir)
     return summary
-
-
-def chunk_rows(out: dict, seeds: np.ndarray, wall: float) -> list[dict]:
-    """One metrics row per seed from a chunk's outputs (iteration metrics averaged over the chunk)."""
-    it, ev = out["iter"], out["eval"]
-    rows = []
-    for i, seed in enumerate(seeds):
-        def mean(name, i=i):
-            if name not in it:
-                return math.nan
-            v = np.asarray(it[name][i], np.float64)
-            v = v[np.isfinite(v)]
-            return float(v.mean()) if v.size else math.nan
-
-        rows.append({
-            "seed": int(seed), "episode": int(out["episodes"][i]), "env_steps": int(out["env_steps"][i]),
-            "alice_env_steps": int(out["alice_env_steps"][i]), "wall_time": round(wall, 3),
-            "eval_success": float(ev["success"][i]), "train_success": mean("train_success"),
-            "alice_ep_len": mean("alice_ep_len"), "bob_ep_len": mean("bob_ep_len"),
-            "alice_window": mean("alice_window"), "eval_return": math.nan,
-            "td3_critic_loss": mean("td3_critic_loss"), "td3_actor_loss": mean("td3_actor_loss"),
-            "td3_q": mean("td3_q"), "ppo_loss": mean("ppo_loss"), "ppo_entropy": mean("ppo_entropy"),
-            "eval_time_to_goal": float(ev["time_to_goal"][i]), "eval_final_distance": float(ev["final_distance"][i]),
-            "alice_reward": mean("alice_reward"), "td3_updates": mean("td3_updates"),
-            "ppo_value_loss": mean("ppo_value_loss"),
-        })
-    return rows
-
-
-def _write_rows(path: Path, rows: list[dict]) -> None:
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=METRIC_COLUMNS, lineterminator="\n")
-    w.writeheader()
-    for r in rows:
-        w.writerow({k: r.get(k, math.nan) for k in METRIC_COLUMNS})
-    atomic_write_text(path, buf.getvalue())
-
-
-def _read_rows(path: Path) -> list[dict]:
-    if not path.exists():
-        return []
-    reader = None
-    try:
-        reader = csv.DictReader(io.StringIO(read_text(path, "metrics")))
-        if not {"seed", "episode"} <= set(reader.fieldnames or ()):
-            raise ValueError(f"header {reader.fieldnames} lacks seed, episode")
-        # a short row gives None, a long one a None key: both fail the conversions (TypeError)
-        return [{k: (int(v) if k in ("seed", "episode", "env_steps", "alice_env_steps") else float(v))
-                 for k, v in r.items()} for r in reader]
-    except OSError as e:
-        raise RunError(str(e)) from None  # read_text names the file and the reason
-    except (ValueError, TypeError) as e:
-        at = f", line {reader.line_num}" if reader is not None and reader.line_num else ""
-        raise RunError(f"{path}{at}: not a metrics file as the trainer writes it ({e})") from None
-
-
-def _write_curriculum(out_dir: Path, out: dict, episodes_per_chunk: int) -> None:
-    it = out["iter"]
-    ep_end = int(out["episodes"][0])
-    first = ep_end - episodes_per_chunk
-    goal = np.asarray(it["goal"])  # [S, I, B, gd]
-    S = goal.shape[0]
-    atomic_save_npz(
-        out_dir / "curriculum" / f"goals_{first:09d}.npz",
-        episode=np.arange(first, ep_end, dtype=np.int64),
-        goal=goal.reshape(S, -1, goal.shape[-1]).astype(np.float32),
-        success=np.asarray(it["success"]).reshape(S, -1),
-        from_alice=np.asarray(it["from_alice"]).reshape(S, -1),
-    )
-
-
-def _truncate_outputs(run_dir: Path, episodes_done: int) -> None:
-    rows = [r for r in _read_rows(run_dir / "metrics.csv") if r["episode"] <= episodes_done]
-    _write_rows(run_dir / "metrics.csv", rows)
-    for f in (run_dir / "curriculum").glob("goals_*.npz"):
-        if int(f.stem.split("_")[1]) >= episodes_done:
-            f.unlink()
 
 
 def _summary(cfg, out_dir, rows, compile_s, run_s, env_steps_run) -> dict:
@@ -393,14 +278,14 @@ def _summary(cfg, out_dir, rows, compile_s, run_s, env_steps_run) -> dict:
 
 def _plots(out_dir: Path) -> list[str]:
     try:
-        from asp_jax import plots
+        from asp_jax import plots  # matplotlib: only when plotting
     except ImportError:
         return []
     return [str(p) for p in plots.plot_runs([out_dir], out_dir / "plots")]
 
 
 def print_summary(summary: dict) -> None:
-    from rich.console import Console
+    from rich.console import Console  # rich: only for the terminal
     from rich.table import Table
 
     t = Table(title=f"asp-jax: {summary.get('name', '')}", show_header=False)

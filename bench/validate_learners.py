@@ -1,10 +1,10 @@
 """Validates our TD3 and PPO against Stable-Baselines3 on Pendulum-v1 (thesis §5.3, done properly).
 
-Both sides get the same hyperparameters, read from ``configs/pendulum_{td3,ppo}.yaml``: the same
+Both sides get the same hyperparameters, read from ``bench/configs/pendulum_{td3,ppo}.yaml``: the same
 network sizes (ReLU MLPs), optimiser settings, noise, rollout sizes and the same number of env steps.
 SB3 acts on ``RescaleAction(Pendulum-v1, -1, 1)``, i.e. in the same [-1, 1] policy units as ours (our
 env scales to +-2 N m itself), so Gaussian noise and PPO's std mean the same thing on both sides.
-Our seeds run vmapped in one compiled program (``asp_jax.train_single``); SB3's run one after another.
+Our seeds run vmapped in one compiled program (``bench/single_task.py``); SB3's run one after another.
 Reported: final return of the deterministic policy, mean over ``--eval-episodes`` episodes per seed,
 then mean +- std over seeds; wall-clock (ours: compile and run separately).
 
@@ -20,7 +20,6 @@ import json
 import os
 import platform
 import sys
-import tempfile
 import time
 from datetime import datetime, timezone
 from importlib import metadata
@@ -30,9 +29,11 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+from single_task import train_single  # noqa: E402
 
 from asp_jax import config as C  # noqa: E402
-from asp_jax.train_single import train_single  # noqa: E402
 
 QUICK = {
     "td3": {"train.episodes": 8, "td3.learning_starts": 800, "td3.hidden": 64, "train.eval_every": 4},
@@ -41,16 +42,16 @@ QUICK = {
 
 
 def load_cfg(algo: str, quick: bool, seeds: int) -> C.Config:
-    cfg = C.load(ROOT / "configs" / f"pendulum_{algo}.yaml")
+    cfg = C.load(ROOT / "bench" / "configs" / f"pendulum_{algo}.yaml")
     over = {"train.seeds": seeds, **(QUICK[algo] if quick else {})}
     return cfg.replace(**over)
 
 
 def run_ours(cfg: C.Config, seeds: int) -> dict:
-    with tempfile.TemporaryDirectory() as d:
-        t0 = time.perf_counter()
-        s = train_single(cfg, Path(d), seeds, progress=False)
-        s["wall_s"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    s = train_single(cfg, seeds)
+    s["wall_s"] = time.perf_counter() - t0
+    s.pop("rows")
     return s
 
 

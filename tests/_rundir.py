@@ -2,10 +2,8 @@
 
 Layout (the trainer's contract): ``config.yaml`` (resolved ``asp_jax.config.Config``), ``versions.json``,
 ``metrics.csv`` (one row per seed and evaluation, NaN where not applicable) in the columns the trainer
-writes: ``asp_jax.train.METRIC_COLUMNS`` for curriculum runs, ``asp_jax.train_single``'s
-``BASE_COLUMNS + TD3_COLUMNS`` for single-task runs (no ``eval_success`` column there), and
-``curriculum/goals_<first episode, 9 digits>.npz`` per compiled chunk with ``episode`` [E], ``goal``
-[S, E, D], ``success`` [S, E], ``from_alice`` [S, E].
+writes (``asp_jax.rundir.METRIC_COLUMNS``), and ``curriculum/goals_<first episode, 9 digits>.npz`` per
+compiled chunk with ``episode`` [E], ``goal`` [S, E, D], ``success`` [S, E], ``from_alice`` [S, E].
 """
 
 from __future__ import annotations
@@ -17,12 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from asp_jax import config, train_single
-from asp_jax.train import METRIC_COLUMNS
+from asp_jax import config
+from asp_jax.rundir import METRIC_COLUMNS
 
-# the trainer's own column lists, so the fixture cannot drift from what it writes
+# the trainer's own column list, so the fixture cannot drift from what it writes
 COLUMNS = tuple(METRIC_COLUMNS)
-SINGLE_COLUMNS = tuple(train_single.BASE_COLUMNS + train_single.TD3_COLUMNS)
 
 
 def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim: int = 2,
@@ -38,12 +35,11 @@ def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim:
             "train": {"seeds": seeds, "episodes": episodes, "eval_every": eval_every}}
     (path / "config.yaml").write_text(config.dump(config.from_dict(data)))
     (path / "versions.json").write_text(json.dumps({"numpy": np.__version__}))
-    single = curriculum == "none"
     asp = curriculum == "asp"
     nan = math.nan
     with (path / "metrics.csv").open("w", newline="") as f:
         w = csv.writer(f)
-        columns = SINGLE_COLUMNS if single else COLUMNS
+        columns = COLUMNS
         w.writerow(columns)
         for s in range(seeds):
             steps = 0.0
@@ -53,21 +49,18 @@ def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim:
                 succ = float(np.clip(p + r.normal(0, 0.08), 0, 1))
                 row = {
                     "seed": s, "episode": ep, "env_steps": int(steps), "wall_time": 2.0 * (k + 1),
-                    "eval_success": nan if single else round(succ, 2),
-                    "train_success": nan if single else float(np.clip(
+                    "eval_success": round(succ, 2),
+                    "train_success": float(np.clip(
                         0.3 + 0.6 * p + 0.1 * math.sin(k / 3 + s) + r.normal(0, 0.05), 0, 1)),
                     "alice_env_steps": int(steps * 0.4) if asp else nan,
                     "alice_ep_len": 10 + 30 * p + r.normal(0, 2) if asp else nan,
                     "bob_ep_len": 100 - 60 * p,
                     "alice_window": 15 + 40 * p if asp else nan,
-                    "eval_return": -1500 + 1300 * p if single else nan,
-                    "eval_return_std": 100 * (1 - p) if single else nan,
-                    "train_return": -1500 + 1200 * p if single else nan,
                     "td3_critic_loss": r.random(), "td3_actor_loss": -r.random(), "td3_q": -p,
                     "ppo_loss": r.random() if asp else nan, "ppo_entropy": r.random() if asp else nan,
                 }
                 w.writerow([row.get(c, nan) for c in columns])
-    if write_curriculum and not single:
+    if write_curriculum:
         write_curriculum_chunks(path, env=env, dim=dim, seeds=seeds, episodes=episodes,
                                 chunk_episodes=chunk_episodes, from_alice=asp, rng=rng)
     return path

@@ -119,11 +119,11 @@ def test_policy_act_drives_the_gym_env_as_training_did(run_dir):
     import jax
 
     import asp_jax.gym  # noqa: F401  (registers the envs)
+    from asp_jax import train
     from asp_jax.agents import td3
-    from asp_jax.policy import restore_program_state
     from asp_jax.rollout import bob_episode
 
-    prog, state, _ = restore_program_state(run_dir)
+    prog, state, _ = train.restore(run_dir)
     bob = jax.tree.map(lambda x: x[1], state.bob)  # seed 1 (train.seed 0)
     init, goal = np.array([0.3, -0.2], np.float32), np.array([-0.6, 0.8], np.float32)  # 1.35 apart
     T = prog.cfg.td3.max_steps  # 10 steps of at most 0.05: the goal stays out of reach
@@ -156,21 +156,33 @@ def _one_line_error(code, capsys) -> str:
     return err
 
 
-@pytest.mark.parametrize("config", ["tiny", "configs/pendulum_td3.yaml"])
-def test_impossible_buffer_is_one_line_and_leaves_no_run_directory(config, tmp_path, capsys):
-    """10^12 transitions (TB of RAM): refused before the run directory is made. Single-task TD3 caps its
-    buffer at the run's transitions, so the Pendulum case also asks for 10^12 episodes."""
-    if config == "tiny":
-        config = tmp_path / "tiny.yaml"
-        config.write_text(TINY)
-        extra = []
-    else:
-        extra = ["--set", "train.episodes=1000000000000"]
+def test_impossible_buffer_is_one_line_and_leaves_no_run_directory(tmp_path, capsys):
+    """10^12 transitions (TB of RAM): refused before the run directory is made."""
+    config = tmp_path / "tiny.yaml"
+    config.write_text(TINY)
     out = tmp_path / "run"
     code = cli.main(["train", str(config), "--out", str(out), "--no-progress", "--set",
-                     "td3.buffer_size=1000000000000", *extra])
+                     "td3.buffer_size=1000000000000"])
     assert "replay buffer needs" in _one_line_error(code, capsys)
     assert not out.exists()
+
+
+def test_single_task_configs_are_refused_in_one_line(tmp_path, capsys):
+    """Pendulum (curriculum none) is learner validation in bench/: ``train`` refuses it before making a run
+    directory, and a single-task run directory of an older version is refused by every reader."""
+    out = tmp_path / "run"
+    code = cli.main(["train", "bench/configs/pendulum_td3.yaml", "--out", str(out), "--no-progress"])
+    assert "bench/validate_learners.py" in _one_line_error(code, capsys)
+    assert not out.exists()
+    old = tmp_path / "old"
+    old.mkdir()
+    shutil.copy("bench/configs/pendulum_td3.yaml", old / "config.yaml")
+    (old / "metrics.csv").write_text("seed,episode,env_steps,wall_time,eval_return\n0,10,2000,1.0,-900\n")
+    for name, command in COMMANDS.items():
+        err = _one_line_error(cli.main(command(old)), capsys)
+        assert ("bench/validate_learners.py" if name != "plot" else "eval_success") in err, (name, err)
+    with pytest.raises(Exception, match="bench/validate_learners.py"):
+        policy.load(old)
 
 
 CORRUPT = {  # name -> (file, bytes, or a function of the file's text)

@@ -74,11 +74,10 @@ def test_nan_action_ends_episode():
 
 
 @pytest.mark.parametrize("agent", ["td3", "ppo"])
-def test_train_single_smoke_writes_metrics(tmp_path, agent):
-    import csv
-
+def test_single_task_learner_validation_smoke(agent):
+    """bench/single_task.py (the learners' Pendulum check against SB3) trains and reports per-seed rows."""
     from asp_jax import config as C
-    from asp_jax.train_single import train_single
+    from tests._bench import load
 
     cfg = C.from_dict({
         "env": {"name": "pendulum"}, "curriculum": {"name": "none"},
@@ -86,15 +85,14 @@ def test_train_single_smoke_writes_metrics(tmp_path, agent):
         "ppo": {"hidden": 16, "max_steps": 20, "rollout_steps": 16, "num_minibatches": 2, "epochs": 1},
         "train": {"agent": agent, "episodes": 4, "num_envs": 2, "seeds": 2, "eval_every": 2, "eval_goals": 2},
     })
-    s = train_single(cfg, tmp_path, progress=False)
-    rows = list(csv.DictReader(open(tmp_path / "metrics.csv")))
-    assert [int(r["seed"]) for r in rows] == [0, 1, 0, 1]
+    s = load("single_task").train_single(cfg)
+    rows = s["rows"]
+    assert [r["seed"] for r in rows] == [0, 1, 0, 1]
     assert {"episode", "env_steps", "eval_return", "train_return"} <= set(rows[0])
-    assert (tmp_path / "config.yaml").is_file() and (tmp_path / "learner.msgpack").is_file()
     assert s["seeds"] == 2 and np.isfinite(s["final_eval_return_mean"])
     if agent == "td3":
         # 40 warm-up transitions = the first iteration (2 envs x 20 steps): no updates, no losses yet
-        assert rows[0]["td3_critic_loss"] == "" and rows[2]["td3_critic_loss"] != ""
-        assert int(rows[-1]["env_steps"]) == 4 * 20
+        assert np.isnan(rows[0]["td3_critic_loss"]) and np.isfinite(rows[2]["td3_critic_loss"])
+        assert rows[-1]["env_steps"] == 4 * 20
     else:
-        assert int(rows[-1]["env_steps"]) % (2 * 16) == 0
+        assert rows[-1]["env_steps"] % (2 * 16) == 0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import math
 
 import numpy as np
 import pytest
@@ -93,17 +92,7 @@ def test_one_row_one_seed_nan_columns_no_curriculum(tmp_path):
         _check_png(p)
     assert _pixels(tmp_path / "fig" / "eval_success_vs_episodes.png", C0) > 30  # the single point
     (row,) = plots.summary_table([run])
-    assert row["seeds"] == 1 and row["eval_success_std"] == 0.0 and math.isnan(row["eval_return_mean"])
-
-
-def test_single_task_run_plots_return(tmp_path):
-    run = write_run_dir(tmp_path / "pend", name="pend", env="pendulum", curriculum="none", seeds=2,
-                        episodes=200, eval_every=20)
-    out = plots.plot_runs([run], tmp_path / "fig")
-    assert [p.name for p in out] == ["eval_return.png"]
-    _check_png(out[0])
-    (row,) = plots.summary_table([run])
-    assert row["eval_return_mean"] > -1500 and math.isnan(row["eval_success_mean"]) and row["episode"] == 200
+    assert row["seeds"] == 1 and row["eval_success_std"] == 0.0 and "eval_return_mean" not in row
 
 
 def test_summary_table_matches_last_evaluation(tmp_path):

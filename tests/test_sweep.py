@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from asp_jax import config as C
-from asp_jax import sweep, train
+from asp_jax import rundir, sweep, train
 from asp_jax.cli import main
 from tests._tiny import TINY_ASP
 
@@ -54,14 +54,14 @@ def test_sweep_trials_equal_single_runs_and_best_config(tmp_path, capsys):
         trials = list(csv.DictReader(f))
     assert [int(t["trial"]) for t in trials] == [0, 1] and {t["group"] for t in trials} == {"0"}
     assert len({t["td3.actor_lr"] for t in trials}) == 2
-    group_rows = train._read_rows(out / "group_0" / "metrics.csv")
+    group_rows = rundir.read_rows(out / "group_0")
     base = tiny()
     for t in trials:
         values = {k: float(t[k]) for k in ("td3.actor_lr", "td3.expl_noise", "ppo.ent_coef")}
         values["td3.train_freq"] = int(t["td3.train_freq"])
         single = base.replace(**values, **{"train.seeds": 1, "train.seed": int(t["seed"])})
         train.run(single, tmp_path / f"single{t['trial']}", progress=False, plots=False)
-        mine = train._read_rows(tmp_path / f"single{t['trial']}" / "metrics.csv")
+        mine = rundir.read_rows(tmp_path / f"single{t['trial']}")
         theirs = [r for r in group_rows if r["seed"] == int(t["seed"])]
         assert [r["env_steps"] for r in mine] == [r["env_steps"] for r in theirs]
         for col in ("td3_critic_loss", "td3_q", "ppo_loss", "alice_ep_len", "td3_updates"):

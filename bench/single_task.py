@@ -1,14 +1,17 @@
-"""Single-task training (``curriculum.name: none``, e.g. Pendulum) with TD3/DDPG or PPO (thesis §5.3).
+"""Single-task learner validation (``curriculum.name: none``, Pendulum) with TD3/DDPG or PPO (thesis §5.3).
 
-API: ``train_single(cfg, out_dir, seeds=None, progress=True) -> summary dict``; ``build(cfg)`` returns
-the ``SingleProgram`` (``init(seed)``, ``chunk(carry, it0, n)``, ``evaluate``) used by
-``bench/validate_learners.py``.
+Not part of the package: ``asp-jax train`` runs goal curricula only (one compiled program, one host
+loop, ``asp_jax.program`` / ``asp_jax.train``) and refuses ``curriculum: none``. This module is the
+learners' check against Stable-Baselines3 on Pendulum-v1 (``bench/validate_learners.py``), with SB3's
+loop semantics so both sides train alike.
+
+API: ``train_single(cfg, seeds=None) -> summary dict`` (with per-evaluation ``rows``); ``build(cfg)``
+returns the ``SingleProgram`` (``init(seed)``, ``chunk(carry, it0, n)``, ``evaluate``).
 
 All seeds run in one compiled program: ``vmap`` over seeds of a ``lax.scan`` over iterations; the host
-loop runs compiled chunks of ``train.eval_every`` episodes per seed and, between them, evaluates the
-deterministic policy (``train.eval_goals`` episodes from random initial states), updates a progress
-bar and rewrites ``metrics.csv`` atomically. Episode length L = the learner's ``max_steps`` (200 for
-Pendulum), a truncation: bootstrapped, never terminal.
+loop runs compiled chunks of ``train.eval_every`` episodes per seed, each ending with an evaluation of
+the deterministic policy (``train.eval_goals`` episodes from random initial states). Episode length
+L = the learner's ``max_steps`` (200 for Pendulum), a truncation: bootstrapped, never terminal.
 
 - TD3 (like SB3's off-policy loop): an *iteration* is one episode in each of the ``train.num_envs`` = E
   slots. After every env step, ``train_freq x E x updates_ratio`` gradient updates (``train_freq_unit:
@@ -19,36 +22,25 @@ Pendulum), a truncation: bootstrapped, never terminal.
   (auto-reset at the time limit, episodes continue across iterations), then one ``ppo.update``;
   a chunk is the number of iterations that covers ``eval_every`` episodes per seed (rounded up).
 
-``metrics.csv``: one row per seed and evaluation: ``seed, episode, env_steps, wall_time, eval_return,
-eval_return_std, train_return`` (mean return of the training episodes completed in the chunk) and the
-learner's loss columns. Also ``config.yaml``, ``summary.json`` and ``learner.msgpack`` (final learner
-states of all seeds, ``flax.serialization``).
+Rows: ``seed, episode, env_steps, wall_time, eval_return, eval_return_std, train_return`` (mean return
+of the training episodes completed in the chunk) and the learner's losses.
 """
-
 from __future__ import annotations
 
-import csv
 import dataclasses
-import io
 import math
 import time
-from pathlib import Path
 from typing import Any
 
 import jax
 import jax.numpy as jnp
 import numpy as np
-from flax import serialization, struct
+from flax import struct
 
 from asp_jax import config as C
 from asp_jax import replay
 from asp_jax.agents import ppo, td3
 from asp_jax.envs import make_from_config
-from asp_jax.files import atomic_write_bytes, atomic_write_json, atomic_write_text
-
-BASE_COLUMNS = ["seed", "episode", "env_steps", "wall_time", "eval_return", "eval_return_std", "train_return"]
-TD3_COLUMNS = ["td3_critic_loss", "td3_actor_loss", "td3_q"]
-PPO_COLUMNS = ["ppo_loss", "ppo_value_loss", "ppo_entropy", "ppo_approx_kl", "ppo_clip_frac"]
 
 
 @struct.dataclass
@@ -276,20 +268,6 @@ def build(cfg: C.Config) -> SingleProgram:
 # Host loop
 
 
-def _write_csv(path: Path, rows: list[dict], columns: list[str]) -> None:
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=columns, extrasaction="ignore")
-    w.writeheader()
-    w.writerows(rows)
-    atomic_write_text(path, buf.getvalue())
-
-
-def _fmt(x: Any) -> Any:
-    if isinstance(x, (float, np.floating)):
-        return "" if not math.isfinite(float(x)) else f"{float(x):.6g}"
-    return x
-
-
 def check_memory(cfg: C.Config, seeds: int) -> SingleProgram:
     """``cfg``'s program, after checking that its replay buffers fit in RAM (``replay.BufferTooLarge``)."""
     prog = build(cfg)
@@ -298,16 +276,13 @@ def check_memory(cfg: C.Config, seeds: int) -> SingleProgram:
     return prog
 
 
-def train_single(cfg: C.Config, out_dir: Path, seeds: int | None = None, progress: bool = True) -> dict:
-    """Trains ``seeds`` (default ``cfg.train.seeds``) seeds of ``cfg`` in one program into ``out_dir``."""
+def train_single(cfg: C.Config, seeds: int | None = None) -> dict:
+    """Trains ``seeds`` (default ``cfg.train.seeds``) seeds of ``cfg`` in one program; returns the
+    summary with the per-evaluation ``rows`` (one per seed and evaluation)."""
     seeds = int(seeds or cfg.train.seeds)
     if cfg.curriculum.name != "none":
         raise C.ConfigError(f"train_single: curriculum.name = {cfg.curriculum.name!r}: expected 'none'")
-    prog = check_memory(cfg, seeds)  # before anything is written
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out_dir / "config.yaml", C.dump(cfg))
-    columns = BASE_COLUMNS + (TD3_COLUMNS if prog.agent == "td3" else PPO_COLUMNS)
+    prog = check_memory(cfg, seeds)
     seed_ids = jnp.arange(seeds, dtype=jnp.int32) + cfg.train.seed
 
     t0 = time.perf_counter()
@@ -316,11 +291,6 @@ def train_single(cfg: C.Config, out_dir: Path, seeds: int | None = None, progres
     compiled = chunk.lower(carry, jnp.int32(0), prog.iters_per_chunk).compile()
     compile_s = time.perf_counter() - t0
 
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=cfg.train.episodes, desc=f"{cfg.name} [{prog.agent}, {seeds} seeds]", unit="ep")
     rows: list[dict] = []
     run_s, it0, last = 0.0, 0, None
     for _ in range(prog.num_chunks):
@@ -331,30 +301,15 @@ def train_single(cfg: C.Config, out_dir: Path, seeds: int | None = None, progres
         it0 += prog.iters_per_chunk
         for s in range(seeds):
             row = {"seed": int(seed_ids[s]), "wall_time": round(compile_s + run_s, 3)}
-            row |= {k: _fmt(np.asarray(v)[s].item()) for k, v in out.items()}
-            rows.append(row)
-        _write_csv(out_dir / "metrics.csv", rows, columns)
-        ep = int(np.min(out["episode"]))
-        if bar is not None:
-            bar.update(min(ep, cfg.train.episodes) - bar.n)
-            bar.set_postfix(eval_return=f"{np.mean(out['eval_return']):.1f}")
+            rows.append(row | {k: np.asarray(v)[s].item() for k, v in out.items()})
         last = out
-    if bar is not None:
-        bar.close()
-    learner = jax.device_get(carry.learner)
-    atomic_write_bytes(out_dir / "learner.msgpack", serialization.to_bytes(learner))
     final = np.asarray(last["eval_return"], np.float64)
     env_steps = int(np.asarray(last["env_steps"])[0])
-    summary = {
+    return {
         "agent": prog.agent, "env": cfg.env.name, "seeds": seeds,
         "episodes_per_seed": int(np.min(last["episode"])),
         "env_steps_per_seed": env_steps, "final_eval_return_mean": float(final.mean()),
         "final_eval_return_std": float(final.std()), "final_eval_returns": final.tolist(),
         "compile_s": round(compile_s, 3), "run_s": round(run_s, 3),
-        "env_steps_per_s": round(env_steps * seeds / max(run_s, 1e-9), 1), "out_dir": str(out_dir),
+        "env_steps_per_s": round(env_steps * seeds / max(run_s, 1e-9), 1), "rows": rows,
     }
-    atomic_write_json(out_dir / "summary.json", summary)
-    return summary
-
-
-__all__ = ["SingleProgram", "build", "train_single"]

@@ -1,0 +1,78 @@
+"""``asp-jax eval RUN_DIR``: Bob's evaluation (thesis §7.1) reproduced from a run's latest checkpoint.
+
+A table of success, time to goal, final distance and mean action change (how shaky Bob's motion is,
+§7.3.2) per seed, goal sampler (UR3e: spherical, eq. 4.3, and uniform) and initial state (home,
+random), on fresh goals; and the trainer's last evaluation reproduced on its own goals
+(``evaluate.eval_key`` of the last evaluation index), which equals the row in ``metrics.csv``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import jax
+import jax.numpy as jnp
+
+from asp_jax import rundir, train
+from asp_jax.agents import td3
+from asp_jax.envs import make_from_config
+from asp_jax.evaluate import eval_key, evaluate_bob
+from asp_jax.files import atomic_write_json
+
+
+def _env_variants(cfg) -> list[tuple[str, object]]:
+    """(sampler label, env) for each goal sampler the env has."""
+    if cfg.env.name == "ur3e":
+        return [(s, make_from_config(dataclasses.replace(cfg.env, goal_sampler=s))) for s in ("spherical", "uniform")]
+    return [("uniform", make_from_config(cfg.env))]
+
+
+def evaluate_run(run_dir, goals: int = 20) -> dict:
+    """Reloads the latest checkpoint and evaluates every seed; returns rows and the reproduced last evaluation."""
+    prog, state, step = train.restore(run_dir)
+    cfg = prog.cfg
+    seeds = rundir.seed_ids(cfg)
+    horizon = cfg.td3.max_steps
+
+    def run_one(env, bob, key, n, init):
+        return evaluate_bob(env, lambda o: td3.act(prog.bob_spec, bob, o), key, n, horizon, init)
+
+    rows = []
+    for label, env in _env_variants(cfg):
+        for init in ("home", "random"):
+            fn = jax.jit(jax.vmap(lambda bob, k, env=env, init=init: run_one(env, bob, k, goals, init)))
+            keys = jax.vmap(lambda s: jax.random.fold_in(eval_key(s, 0), 0xE7A1))(jnp.asarray(seeds))
+            out = jax.device_get(fn(state.bob, keys))
+            for i, seed in enumerate(seeds):
+                rows.append({"seed": int(seed), "goals": label, "init": init, "n": goals,
+                             "success": float(out["success"][i]), "time_to_goal": float(out["time_to_goal"][i]),
+                             "final_distance": float(out["final_distance"][i]),
+                             "action_change": float(out["action_change"][i])})
+    # The trainer's last evaluation, on the same goals (eval_key of the last evaluation index).
+    last = jax.jit(jax.vmap(lambda bob, s, idx: run_one(prog.env, bob, eval_key(s, idx), cfg.train.eval_goals,
+                                                         "home")))
+    rep = jax.device_get(last(state.bob, jnp.asarray(seeds), state.evaluations - 1))
+    reproduced = {int(s): float(rep["success"][i]) for i, s in enumerate(seeds)}
+    return {"run_dir": str(run_dir), "checkpoint_chunk": step, "episodes": int(state.iteration[0]) * prog.num_envs,
+            "rows": rows, "last_evaluation_reproduced": reproduced}
+
+
+def main(run_dir, episodes: int = 20, out_json=None) -> dict:
+    from rich.console import Console  # rich: only for the terminal
+    from rich.table import Table
+
+    res = evaluate_run(run_dir, goals=episodes)
+    t = Table(title=f"{run_dir}: checkpoint after {res['episodes']} episodes per seed")
+    # two-line headers keep the table within an 80-column terminal
+    for col in ("seed", "goals", "init", "n", "success", "time to\ngoal", "final\ndistance", "action\nchange"):
+        t.add_column(col, justify="right")
+    for r in res["rows"]:
+        t.add_row(str(r["seed"]), r["goals"], r["init"], str(r["n"]), f"{r['success']:.2f}",
+                  f"{r['time_to_goal']:.1f}", f"{r['final_distance']:.3f}", f"{r['action_change']:.3f}")
+    console = Console()
+    console.print(t)
+    rep = ", ".join(f"seed {s}: {v:.2f}" for s, v in res["last_evaluation_reproduced"].items())
+    console.print(f"trainer's last evaluation, reproduced on its goals: {rep}")
+    if out_json is not None:
+        atomic_write_json(out_json, res)
+    return res

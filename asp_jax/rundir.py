@@ -1,0 +1,222 @@
+"""The run directory: the one module that writes and reads its files (thesis §7.1's outputs, SPEC §4).
+
+Layout (``asp-jax train CONFIG --out DIR``)::
+
+    config.yaml            the resolved config (what ``--resume`` runs)
+    versions.json          package versions and the machine
+    metrics.csv            one row per seed and evaluation, columns ``METRIC_COLUMNS``
+    curriculum/goals_<first episode, 9 digits>.npz   per chunk: episode [E], goal [S, E, goal_dim],
+                           success [S, E], from_alice [S, E]
+    checkpoints/<chunk>/   orbax checkpoints (state and meta, ``asp_jax.checkpoint``)
+    sweep_group.json       only in a group of an ``asp-jax sweep`` (per-trial seeds; not resumable)
+    summary.json           final results
+    plots/                 figures (``asp-jax plot``)
+    tensorboard/           event files, with ``train.tensorboard: true``
+
+Every reader (``train --resume``, ``eval``, ``plot``, ``render``, ``policy.load``) goes through here,
+so a missing or corrupt file is one line (:class:`RunError`) everywhere. Seed ids are
+``train.seed + arange(train.seeds)`` (``seed_ids``), computed here only.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from asp_jax import checkpoint
+from asp_jax import config as C
+from asp_jax.errors import RunError, RunFileError, UserError
+from asp_jax.files import atomic_save_npz, atomic_write_json, atomic_write_text, read_text
+
+METRIC_COLUMNS = [
+    "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
+    "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss", "td3_actor_loss", "td3_q",
+    "ppo_loss", "ppo_entropy", "eval_time_to_goal", "eval_final_distance", "alice_reward", "td3_updates",
+    "ppo_value_loss",
+]
+INT_COLUMNS = ("seed", "episode", "env_steps", "alice_env_steps")
+# iteration metrics averaged over a chunk into a row (NaN where a curriculum has none)
+ITER_COLUMNS = ("train_success", "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss",
+                "td3_actor_loss", "td3_q", "ppo_loss", "ppo_entropy", "alice_reward", "td3_updates",
+                "ppo_value_loss")
+SINGLE_TASK = ("curriculum.name = 'none' (single-task Pendulum) is learner validation, not a curriculum run: "
+               "python bench/validate_learners.py")
+
+
+# -- config --------------------------------------------------------------------------------------------
+
+
+def read_config(run_dir: Path, overrides: dict | None = None) -> C.Config:
+    """The run's resolved config (validated); one line if it is missing, corrupt or not a curriculum run."""
+    path = Path(run_dir) / "config.yaml"
+    if not path.is_file():
+        raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
+    cfg = C.load(path, overrides)
+    if cfg.curriculum.name == "none":
+        raise RunError(f"{run_dir}: {SINGLE_TASK}")
+    return cfg
+
+
+def read_config_dict(run_dir: Path) -> dict:
+    """The config as a plain dict for readers that must survive other versions' schemas (plots): validated
+    when it still loads, else plain YAML with a warning; {} when there is none; corrupt files are one line."""
+    path = Path(run_dir) / "config.yaml"
+    if not path.is_file():
+        return {}
+    try:
+        return C.to_dict(C.load(path))
+    except UserError as err:
+        try:
+            data = yaml.safe_load(path.read_bytes().decode())
+        except (UnicodeDecodeError, yaml.YAMLError):
+            data = None
+        if not isinstance(data, dict):  # not a schema question: the file is corrupt
+            raise RunFileError(str(err)) from None
+        warnings.warn(f"{path}: not a valid config for this version ({err}); reading it as plain YAML",
+                      stacklevel=3)
+        return data
+
+
+def create(out_dir: Path, cfg: C.Config, versions: dict | None, write: bool = True) -> None:
+    """A new run directory with ``config.yaml`` and ``versions.json``; refuses one that holds a run."""
+    out_dir = Path(out_dir)
+    if (out_dir / "metrics.csv").exists() or (out_dir / "checkpoints").exists():
+        raise RunError(f"{out_dir}: already holds a run; use --resume {out_dir} or another --out")
+    if write:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        write_config(out_dir, cfg)
+        atomic_write_json(out_dir / "versions.json", versions or {})
+
+
+def write_config(run_dir: Path, cfg: C.Config) -> None:
+    atomic_write_text(Path(run_dir) / "config.yaml", C.dump(cfg))
+
+
+def write_json(run_dir: Path, name: str, obj: Any) -> None:
+    atomic_write_json(Path(run_dir) / name, obj)
+
+
+def is_sweep_group(run_dir: Path) -> bool:
+    return (Path(run_dir) / "sweep_group.json").exists()
+
+
+# -- seeds ---------------------------------------------------------------------------------------------
+
+
+def seed_ids(cfg: C.Config) -> np.ndarray:
+    """[S] int32 seed values of a run: ``train.seed + i``."""
+    return np.arange(cfg.train.seeds, dtype=np.int32) + cfg.train.seed
+
+
+def seed_index(cfg: C.Config, seed: int, run_dir: Path) -> int:
+    """Position of ``seed`` (a seed value, as in ``metrics.csv``) on the run's seed axis."""
+    ids = seed_ids(cfg).tolist()
+    if seed not in ids:
+        raise UserError(f"{run_dir}: no seed {seed} in this run; seeds: {ids}")
+    return ids.index(seed)
+
+
+# -- metrics -------------------------------------------------------------------------------------------
+
+
+def chunk_rows(out: dict, seeds: np.ndarray, wall: float) -> list[dict]:
+    """One metrics row per seed from a chunk's outputs (iteration metrics averaged over the chunk)."""
+    it, ev = out["iter"], out["eval"]
+    rows = []
+    for i, seed in enumerate(seeds):
+        row = {"seed": int(seed), "episode": int(out["episodes"][i]), "env_steps": int(out["env_steps"][i]),
+               "alice_env_steps": int(out["alice_env_steps"][i]), "wall_time": round(wall, 3),
+               "eval_success": float(ev["success"][i]), "eval_time_to_goal": float(ev["time_to_goal"][i]),
+               "eval_final_distance": float(ev["final_distance"][i])}
+        for name in ITER_COLUMNS:
+            v = np.asarray(it[name][i], np.float64) if name in it else np.full(0, np.nan)
+            v = v[np.isfinite(v)]
+            row[name] = float(v.mean()) if v.size else math.nan
+        rows.append(row)
+    return rows
+
+
+def write_rows(run_dir: Path, rows: list[dict]) -> None:
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=METRIC_COLUMNS, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: r.get(k, math.nan) for k in METRIC_COLUMNS})
+    atomic_write_text(Path(run_dir) / "metrics.csv", buf.getvalue())
+
+
+def read_rows(run_dir: Path) -> list[dict]:
+    """``metrics.csv`` as dicts (ints for ``INT_COLUMNS``, floats else); [] when there is none yet."""
+    path = Path(run_dir) / "metrics.csv"
+    if not path.exists():
+        return []
+    reader = None
+    try:
+        reader = csv.DictReader(io.StringIO(read_text(path, "metrics")))
+        if not {"seed", "episode"} <= set(reader.fieldnames or ()):
+            raise ValueError(f"header {reader.fieldnames} lacks seed, episode")
+        # a short row gives None, a long one a None key: both fail the conversions (TypeError)
+        return [{k: (int(v) if k in INT_COLUMNS else float(v)) for k, v in r.items()} for r in reader]
+    except OSError as e:
+        raise RunError(str(e)) from None  # read_text names the file and the reason
+    except (ValueError, TypeError) as e:
+        at = f", line {reader.line_num}" if reader is not None and reader.line_num else ""
+        raise RunError(f"{path}{at}: not a metrics file as the trainer writes it ({e})") from None
+
+
+# -- curriculum ----------------------------------------------------------------------------------------
+
+
+def write_curriculum(run_dir: Path, out: dict, episodes_per_chunk: int) -> None:
+    """The chunk's goals: every goal Bob got, whether he reached it, whether Alice proposed it."""
+    it = out["iter"]
+    ep_end = int(out["episodes"][0])
+    first = ep_end - episodes_per_chunk
+    goal = np.asarray(it["goal"])  # [S, I, B, goal_dim]
+    S = goal.shape[0]
+    atomic_save_npz(
+        Path(run_dir) / "curriculum" / f"goals_{first:09d}.npz",
+        episode=np.arange(first, ep_end, dtype=np.int64),
+        goal=goal.reshape(S, -1, goal.shape[-1]).astype(np.float32),
+        success=np.asarray(it["success"]).reshape(S, -1),
+        from_alice=np.asarray(it["from_alice"]).reshape(S, -1),
+    )
+
+
+def curriculum_files(run_dir: Path) -> list[Path]:
+    """The curriculum chunks in episode order."""
+    return sorted((Path(run_dir) / "curriculum").glob("goals_*.npz"), key=lambda f: int(f.stem.split("_")[1]))
+
+
+def truncate(run_dir: Path, episodes_done: int) -> None:
+    """Drops the metric rows and curriculum files written after ``episodes_done`` (resume)."""
+    write_rows(run_dir, [r for r in read_rows(run_dir) if r["episode"] <= episodes_done])
+    for f in curriculum_files(run_dir):
+        if int(f.stem.split("_")[1]) >= episodes_done:
+            f.unlink()
+
+
+# -- checkpoints ---------------------------------------------------------------------------------------
+
+
+def save_checkpoint(run_dir: Path, chunk: int, state: Any, cfg: C.Config, wall: float) -> None:
+    checkpoint.save(run_dir, chunk, state, {"chunk": chunk, "config": C.to_dict(cfg), "wall_time": wall})
+
+
+def restore_checkpoint(run_dir: Path, like: Any, cfg: C.Config, any_episodes: bool = True) -> tuple[Any, dict]:
+    """(state, meta) of the latest checkpoint in the structure of ``like``; one line if it is missing or
+    was written with another config. The episode total does not shape a checkpoint's state, and
+    ``train --resume DIR --episodes M`` leaves checkpoints written under the old total, so
+    ``any_episodes`` ignores ``train.episodes``."""
+    try:
+        return checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg),
+                                  ignore=("train.episodes",) if any_episodes else ())
+    except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
+        raise RunError(str(e)) from None
