@@ -48,7 +48,7 @@ class Policy:
             raise ValueError(f"goal must have trailing shape ({self.env.goal_dim},), got {g.shape}")
         return jnp.asarray(np.concatenate([obs, np.broadcast_to(g, obs.shape[:-1] + g.shape[-1:])], -1))
 
-    def act(self, observation, goal) -> np.ndarray:
+    def act(self, observation, goal=None) -> np.ndarray:
         """The deterministic action in policy units [-1, 1] (what the envs' ``step`` takes)."""
         x = self._input(observation, goal)
         a = np.asarray(self._act(x.reshape(-1, x.shape[-1]))).reshape(x.shape[:-1] + (self.env.action_dim,))

@@ -1,5 +1,9 @@
 """The compiled training program for goal curricula (thesis Algorithms 1-3, SPEC §3-§4).
 
+``Program.iteration`` is Algorithm 1 for B parallel slots; the curriculum is a teacher module of
+``asp_jax.curricula`` (random goals, ASP, HER) that proposes the goals, learns from Bob's outcome and
+draws Bob's minibatches, so the loop never branches on the curriculum.
+
 One seed's state is a :class:`SeedState`; ``jax.vmap`` over seeds turns the per-seed functions into one
 program that trains S seeds at once. ``chunk`` runs ``iterations_per_chunk`` iterations with
 ``lax.scan`` and then one evaluation, with no host round trip.
@@ -28,10 +32,9 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from asp_jax import replay
+from asp_jax import curricula, replay
 from asp_jax.agents import ppo, td3
 from asp_jax.config import Config
-from asp_jax.curricula import asp, her
 from asp_jax.envs import make_from_config
 from asp_jax.evaluate import eval_key, evaluate_bob
 from asp_jax.rollout import bob_episode
@@ -41,7 +44,7 @@ from asp_jax.rollout import bob_episode
 class SeedState:
     key: jax.Array
     bob: Any  # td3.TD3State
-    alice: Any  # ppo state with a leading [num_alices] axis, or None
+    alice: Any  # the teacher's learner state (ASP: PPO states with a leading [num_alices] axis) or None
     buffer: replay.ReplayState
     window: jax.Array  # [B] int32, Alice's time limit per slot (dynamic windowing)
     iteration: jax.Array  # int32, iterations done
@@ -59,6 +62,18 @@ def bob_example(env) -> dict:
         "next_obs": jnp.zeros(env.obs_dim, f), "terminal": jnp.zeros((), bool),
         "goal": jnp.zeros(env.goal_dim, f), "achieved_next": jnp.zeros(env.goal_dim, f),
         "ep_t": jnp.zeros((), jnp.int32), "ep_len": jnp.zeros((), jnp.int32),
+    }
+
+
+def bob_rows(traj, res, goals: jax.Array) -> dict:
+    """Bob's [B, T] episodes in the layout of ``bob_example``."""
+    shape = traj.mask.shape
+    return {
+        "obs": traj.obs, "action": traj.action, "reward": traj.reward, "next_obs": traj.next_obs,
+        "terminal": traj.terminal, "goal": jnp.broadcast_to(goals[:, None], traj.achieved_next.shape),
+        "achieved_next": traj.achieved_next,
+        "ep_t": jnp.broadcast_to(jnp.arange(shape[-1], dtype=jnp.int32), shape),
+        "ep_len": jnp.broadcast_to(res.length[:, None], shape),
     }
 
 
@@ -87,6 +102,11 @@ class Program:
             return x
         return jax.tree.map(lambda a: jax.lax.with_sharding_constraint(a, self.batch_sharding), x)
 
+    @property
+    def teacher(self):
+        """The curriculum's module of pure functions (``asp_jax.curricula``)."""
+        return curricula.get(self.cfg.curriculum.name)
+
     @classmethod
     def build(cls, cfg: Config) -> Program:
         env = make_from_config(cfg.env)
@@ -114,10 +134,7 @@ class Program:
     def init(self, seed: jax.Array) -> SeedState:
         key = jax.random.PRNGKey(seed)
         key, k_bob, k_alice = jax.random.split(key, 3)
-        alice = None
-        if self.alice_spec is not None:
-            keys = jax.random.split(k_alice, self.cfg.curriculum.num_alices)
-            alice = jax.vmap(lambda k: ppo.init(self.alice_spec, k))(keys)
+        alice = self.teacher.init(self, k_alice)
         zero = jnp.zeros((), jnp.int32)
         return SeedState(
             key=key,
@@ -137,95 +154,40 @@ class Program:
         return jnp.broadcast_to(env.home_init(), (B, env.init_dim))
 
     def iteration(self, st: SeedState, _=None) -> tuple[SeedState, dict]:
-        cfg, env, B = self.cfg, self.env, self.num_envs
-        cur = cfg.curriculum
+        """One episode per slot of Algorithm 1: the teacher proposes goals, Bob tries to reach them (Alg. 3),
+        the teacher learns from the outcome, Bob learns from his replay."""
+        env, B, teacher = self.env, self.num_envs, self.teacher
         key, k_init, k_goal, k_reset, k_alice, k_bob, k_ppo, k_upd = jax.random.split(st.key, 8)
         inits = self._initial_states(k_init)
         random_goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, B))
         reset_keys = jax.random.split(k_reset, B)
         # the episodes' inputs carry the B-axis split (if any); XLA propagates it through the rollouts
         inits, random_goals, reset_keys = self._split_batch((inits, random_goals, reset_keys))
-        metrics: dict[str, jax.Array] = {}
 
-        # ALICE PROPOSES GOALS (ASP only)
-        if self.alice_spec is not None:
-            alice_id = st.iteration % cur.num_alices
-            alice = jax.tree.map(lambda x: x[alice_id], st.alice)
-            s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
-            act_a = lambda o, k: ppo.act(self.alice_spec, alice, o, k)
-            window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
-            use_stop = cur.alice_reward in ("time", "time_bounded")
-            traj_a, t_a, g_alice = jax.vmap(
-                lambda s, w, k: asp.alice_episode(env, act_a, s, cfg.ppo.max_steps, w, use_stop,
-                                                  cur.stop_threshold, k)
-            )(s0, window, jax.random.split(k_alice, B))
-            episode = st.iteration * B + jnp.arange(B) + 1
-            if cur.random_goal_every > 0:
-                from_alice = episode % cur.random_goal_every != 0
-            else:
-                from_alice = jnp.ones((B,), bool)
-            goals = jnp.where(from_alice[:, None], g_alice, random_goals)
-        else:
-            goals, from_alice = random_goals, jnp.zeros((B,), bool)
+        # THE TEACHER PROPOSES GOALS (ASP: Alice's episodes, Alg. 2; else the target goal space)
+        goals, from_alice, record = teacher.propose(self, st, inits, random_goals, reset_keys, k_alice)
 
-        # BOB TRIES TO REACH THEM
+        # BOB TRIES TO REACH THEM (Alg. 3), INTO HIS REPLAY
         s_bob = jax.vmap(lambda k, q, g: env.reset(k, init=q, goal=g))(reset_keys, inits, goals)
         act_b = lambda o, k: td3.act(self.bob_spec, st.bob, o, k)
         traj_b, res_b, _ = jax.vmap(
-            lambda s, g, k: bob_episode(env, act_b, s, g, cfg.td3.max_steps, k)
+            lambda s, g, k: bob_episode(env, act_b, s, g, self.cfg.td3.max_steps, k)
         )(s_bob, goals, jax.random.split(k_bob, B))
-        rows = {
-            "obs": traj_b.obs, "action": traj_b.action, "reward": traj_b.reward, "next_obs": traj_b.next_obs,
-            "terminal": traj_b.terminal, "goal": jnp.broadcast_to(goals[:, None], traj_b.achieved_next.shape),
-            "achieved_next": traj_b.achieved_next,
-            "ep_t": jnp.broadcast_to(jnp.arange(cfg.td3.max_steps, dtype=jnp.int32), traj_b.mask.shape),
-            "ep_len": jnp.broadcast_to(res_b.length[:, None], traj_b.mask.shape),
-        }
-        buffer = replay.add_trajectories(st.buffer, rows, traj_b.mask)
+        buffer = replay.add_trajectories(st.buffer, bob_rows(traj_b, res_b, goals), traj_b.mask)
         bob_steps = jnp.sum(res_b.length)
 
-        # ALICE LEARNS; BEHAVIOURAL CLONING; DYNAMIC WINDOW
-        alice_state, window = st.alice, st.window
-        alice_steps = jnp.zeros((), jnp.int32)
-        if self.alice_spec is not None:
-            r_a = asp.alice_reward(cur.alice_reward, t_a, res_b.length, res_b.success)
-            mask_a = traj_a.mask & from_alice[:, None]
-            rewards, terminal = asp.last_step_rewards(mask_a, r_a)
-            batch = ppo.Rollout(
-                obs=traj_a.obs, action=traj_a.action, log_prob=traj_a.log_prob, value=traj_a.value,
-                reward=rewards, terminal=terminal, mask=mask_a,
-                bootstrap_value=jnp.zeros(mask_a.shape, jnp.float32),
-            )
-            new_alice, m_ppo = ppo.update(self.alice_spec, alice, batch, k_ppo)
-            alice_state = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), st.alice, new_alice)
-            if cur.dynamic_window:
-                moved = asp.update_window(st.window, res_b.success, cfg.ppo.max_steps)
-                window = jnp.where(from_alice, moved, st.window)
-            if cur.behaviour_cloning:
-                bc = jax.vmap(lambda tr, g: asp.relabel_for_bc(env, tr, g))(traj_a, goals)
-                bc_mask = bc.pop("mask") & (from_alice & ~res_b.success)[:, None]
-                buffer = replay.add_trajectories(buffer, bc, bc_mask)
-                metrics["bc_transitions"] = jnp.sum(bc_mask)
-            alice_steps = jnp.sum(jnp.where(from_alice, t_a, 0))
-            n_alice = jnp.maximum(jnp.sum(from_alice), 1)
-            metrics |= {
-                "alice_ep_len": jnp.sum(jnp.where(from_alice, t_a, 0)) / n_alice,
-                "alice_reward": jnp.sum(jnp.where(from_alice, r_a, 0.0)) / n_alice,
-                "alice_window": jnp.mean(window.astype(jnp.float32)),
-                "ppo_loss": m_ppo["pg_loss"], "ppo_value_loss": m_ppo["v_loss"], "ppo_entropy": m_ppo["entropy"],
-            }
+        # THE TEACHER LEARNS FROM THE OUTCOME (ASP: Alice's reward and update, windows, BC)
+        st, buffer, metrics = teacher.learn(self, st, record, from_alice, res_b, buffer, k_ppo)
 
-        # BOB LEARNS
+        # BOB LEARNS FROM HIS REPLAY (minibatches from the teacher: HER relabels)
         bob, m_td3 = self._bob_updates(st.bob, buffer, k_upd, bob_steps, st.train_freq)
         metrics |= {
             "train_success": jnp.mean(res_b.success.astype(jnp.float32)),
             "bob_ep_len": jnp.mean(res_b.length.astype(jnp.float32)),
             "goal": goals, "success": res_b.success, "from_alice": from_alice,
         } | m_td3
-        st = st.replace(
-            key=key, bob=bob, alice=alice_state, buffer=buffer, window=window, iteration=st.iteration + 1,
-            env_steps=st.env_steps + bob_steps, alice_env_steps=st.alice_env_steps + alice_steps,
-        )
+        st = st.replace(key=key, bob=bob, buffer=buffer, iteration=st.iteration + 1,
+                        env_steps=st.env_steps + bob_steps)
         return st, metrics
 
     def _num_updates(self, bob_steps: jax.Array, train_freq: jax.Array) -> jax.Array:
@@ -246,11 +208,7 @@ class Program:
         return n if n % self.bob_spec.policy_delay == 0 else None
 
     def _sample(self, buffer, key: jax.Array) -> dict:
-        n = self.bob_spec.batch_size
-        cur = self.cfg.curriculum
-        if (cur.name == "her" or cur.hindsight) and cur.her_k > 0:
-            return her.sample(self.env, buffer, key, n, cur.her_k, cur.her_strategy)
-        return replay.sample(buffer, key, n)
+        return self.teacher.minibatch(self, buffer, key)
 
     def _bob_updates(self, bob, buffer, key: jax.Array, bob_steps: jax.Array,
                      train_freq: jax.Array) -> tuple[Any, dict]:

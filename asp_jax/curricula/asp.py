@@ -10,6 +10,13 @@ leaves room:
   stop) but is not executed in the env. ``t_A`` counts executed moves, as in Algorithm 2.
 - Alice's reward sits at her last decision; that step is terminal (no bootstrap).
 - ``t_B`` is Bob's number of steps, his time limit if he failed.
+
+As a teacher (``asp_jax.curricula``; the interface is described in ``random_goals``): ``propose`` is
+Algorithm 2 for every slot, with Alice ``iteration mod num_alices`` playing all B slots and a random
+target-space goal every ``random_goal_every``-th episode (§7.3.4; that slot's trajectory is left out of
+Alice's update and of BC); ``learn`` is Algorithm 1's end: Alice's reward (§6.3), her PPO update on
+``(0, ..., 0, r_A)``, dynamic windowing (eq. 6.2, one window per slot) and behavioural cloning
+(§6.4.2). Bob's minibatches are those of random goals (HER-relabelled with ``curriculum.hindsight``).
 """
 
 from __future__ import annotations
@@ -20,6 +27,9 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
+from asp_jax import replay
+from asp_jax.agents import ppo
+from asp_jax.curricula.random_goals import minibatch  # noqa: F401  (Bob samples as under random goals)
 from asp_jax.rollout import select
 
 
@@ -131,3 +141,69 @@ def relabel_for_bc(env, traj: AliceTrajectory, goal: jax.Array) -> dict:
         "ep_len": jnp.full((horizon,), length, jnp.int32),
         "mask": mask,
     }
+
+
+# -- the teacher -------------------------------------------------------------------------------------
+
+
+def init(prog, key: jax.Array):
+    """``curriculum.num_alices`` PPO states, stacked on a leading axis."""
+    keys = jax.random.split(key, prog.cfg.curriculum.num_alices)
+    return jax.vmap(lambda k: ppo.init(prog.alice_spec, k))(keys)
+
+
+def propose(prog, st, inits, random_goals, reset_keys, key):
+    """Algorithm 2 in every slot from the slot's s0; returns Alice's goals (random ones where due)."""
+    cfg, env, B = prog.cfg, prog.env, prog.num_envs
+    cur = cfg.curriculum
+    alice_id = st.iteration % cur.num_alices
+    alice = jax.tree.map(lambda x: x[alice_id], st.alice)
+    s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
+    act_a = lambda o, k: ppo.act(prog.alice_spec, alice, o, k)
+    window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
+    use_stop = cur.alice_reward in ("time", "time_bounded")
+    traj_a, t_a, g_alice = jax.vmap(
+        lambda s, w, k: alice_episode(env, act_a, s, cfg.ppo.max_steps, w, use_stop, cur.stop_threshold, k)
+    )(s0, window, jax.random.split(key, B))
+    episode = st.iteration * B + jnp.arange(B) + 1  # per seed, from 1
+    if cur.random_goal_every > 0:
+        from_alice = episode % cur.random_goal_every != 0
+    else:
+        from_alice = jnp.ones((B,), bool)
+    goals = jnp.where(from_alice[:, None], g_alice, random_goals)
+    return goals, from_alice, (alice_id, alice, traj_a, t_a, goals)
+
+
+def learn(prog, st, record, from_alice, bob, buffer, key):
+    """Alice's reward and PPO update, the dynamic windows and behavioural cloning into Bob's ``buffer``."""
+    cfg, env = prog.cfg, prog.env
+    cur = cfg.curriculum
+    alice_id, alice, traj_a, t_a, goals = record
+    r_a = alice_reward(cur.alice_reward, t_a, bob.length, bob.success)
+    mask_a = traj_a.mask & from_alice[:, None]
+    rewards, terminal = last_step_rewards(mask_a, r_a)
+    batch = ppo.Rollout(
+        obs=traj_a.obs, action=traj_a.action, log_prob=traj_a.log_prob, value=traj_a.value,
+        reward=rewards, terminal=terminal, mask=mask_a, bootstrap_value=jnp.zeros(mask_a.shape, jnp.float32),
+    )
+    new_alice, m_ppo = ppo.update(prog.alice_spec, alice, batch, key)
+    alices = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), st.alice, new_alice)
+    window = st.window
+    if cur.dynamic_window:
+        window = jnp.where(from_alice, update_window(st.window, bob.success, cfg.ppo.max_steps), st.window)
+    metrics = {}
+    if cur.behaviour_cloning:
+        bc = jax.vmap(lambda tr, g: relabel_for_bc(env, tr, g))(traj_a, goals)
+        bc_mask = bc.pop("mask") & (from_alice & ~bob.success)[:, None]
+        buffer = replay.add_trajectories(buffer, bc, bc_mask)
+        metrics["bc_transitions"] = jnp.sum(bc_mask)
+    alice_steps = jnp.sum(jnp.where(from_alice, t_a, 0))
+    n_alice = jnp.maximum(jnp.sum(from_alice), 1)
+    metrics |= {
+        "alice_ep_len": alice_steps / n_alice,
+        "alice_reward": jnp.sum(jnp.where(from_alice, r_a, 0.0)) / n_alice,
+        "alice_window": jnp.mean(window.astype(jnp.float32)),
+        "ppo_loss": m_ppo["pg_loss"], "ppo_value_loss": m_ppo["v_loss"], "ppo_entropy": m_ppo["entropy"],
+    }
+    st = st.replace(alice=alices, window=window, alice_env_steps=st.alice_env_steps + alice_steps)
+    return st, buffer, metrics

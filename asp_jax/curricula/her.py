@@ -13,6 +13,10 @@ Episode bookkeeping: Bob's replay stores each episode's valid steps contiguously
 episode that holds row ``p`` is then row ``p - ep_t + j (mod capacity)``. A row still in the buffer has
 every later row of its episode in the buffer too (rows are overwritten oldest first), so ``future`` and
 ``final`` never read an overwritten row; ``episode`` may, for the oldest episode only.
+
+As a teacher (``asp_jax.curricula``), HER is random goals (``random_goals.init/propose/learn``) with
+``minibatch`` relabelling Bob's minibatches; ``curriculum.hindsight`` uses the same ``minibatch`` under
+the other teachers.
 """
 
 from __future__ import annotations
@@ -55,3 +59,11 @@ def relabel_batch(env, tr: dict, goal: jax.Array) -> dict:
         "reward": env.compute_reward(tr["achieved_next"], goal),
         "terminal": env.is_success(tr["achieved_next"], goal),
     }
+
+
+def minibatch(prog, buffer, key: jax.Array) -> dict:
+    """Bob's minibatch of one update, relabelled with ``curriculum.her_k`` and ``her_strategy``."""
+    cur, n = prog.cfg.curriculum, prog.bob_spec.batch_size
+    if cur.her_k > 0:
+        return sample(prog.env, buffer, key, n, cur.her_k, cur.her_strategy)
+    return replay.sample(buffer, key, n)
