@@ -5,6 +5,9 @@ continues a run from its last checkpoint. ``config`` validates and prints a reso
 lists environments; ``eval``, ``plot`` and ``render`` read run directories.
 
 User errors (bad config, unreadable file, mismatched checkpoint) print one line to stderr and exit 2.
+
+The commands import the package's modules when they run, not here: ``--devices`` and ``--coordinator``
+must reach XLA before anything touches jax's backends, and ``asp-jax config`` / ``--help`` stay fast.
 """
 
 from __future__ import annotations
@@ -97,17 +100,24 @@ def cmd_train(args) -> int:
     cfg = None if args.resume is not None else _load_config(args)  # validate before starting anything
     seeds = cfg.train.seeds if cfg is not None else _saved_seeds(args.resume)
     _start_devices(args, seeds)
-    from asp_jax import train
+    from asp_jax import tensorboard, train
 
     per_process = None if args.devices is None else args.devices
     if args.num_processes is not None and per_process is not None:
         per_process *= args.num_processes  # --devices counts this process's devices
-    if cfg is None:
-        summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
-                               devices=per_process, split_episodes=args.split_episodes, episodes=args.episodes)
-    else:
-        summary = train.run(cfg, out_dir=args.out, progress=not args.no_progress, plots=not args.no_plots,
-                            devices=per_process, split_episodes=args.split_episodes)
+    out = args.resume if cfg is None else Path(args.out or train.default_run_dir(cfg))
+    board = tensorboard.TensorBoard(out) if args.tensorboard else None
+    try:
+        if cfg is None:
+            summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
+                                   devices=per_process, split_episodes=args.split_episodes, episodes=args.episodes,
+                                   progress_fn=board)
+        else:
+            summary = train.run(cfg, out_dir=out, progress=not args.no_progress, plots=not args.no_plots,
+                                devices=per_process, split_episodes=args.split_episodes, progress_fn=board)
+    finally:
+        if board is not None:
+            board.close()
     if train.is_main_process():
         train.print_summary(summary)
     return 0
@@ -208,6 +218,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "equals a run started with M episodes)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (log lines instead)")
     p.add_argument("--no-plots", action="store_true", help="do not write plots at the end")
+    p.add_argument("--tensorboard", action="store_true",
+                   help="also write TensorBoard scalars (every metrics column) into DIR/tensorboard")
     p.add_argument("--devices", type=int, metavar="N",
                    help="split the seeds over N devices of this process (default: all jax sees; on CPU this "
                         "exposes N host devices, each running its share of the seeds on its own thread); "

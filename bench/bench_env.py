@@ -13,7 +13,7 @@ fusion emitters on (per-program ``compiler_options``), the ~100x regression ``as
 the env's scalar ``ChainDynamics``, the last by ``mjx.step``) and/or ``mjx`` (all 10 by ``mjx.step``).
 ``--check`` first runs both side by side from the same states and actions and prints the largest
 differences. ``--devices N`` exposes N host devices to XLA (set before jax starts) and shards the batch
-over them (``asp_jax.sharding``); B must be a multiple of N.
+over them (``shard_batch`` below); B must be a multiple of N.
 
     python bench/bench_env.py --quick          # ~1-2 min: B = 64, 1024, fast and mjx physics, + --check
     python bench/bench_env.py --quick --emitters both   # + emitters on at B = 64
@@ -48,7 +48,7 @@ def _early_devices(argv) -> int:
 
 _N_DEVICES = _early_devices(sys.argv[1:])
 if _N_DEVICES > 1:
-    from asp_jax.sharding import host_device_flags  # noqa: E402  (imports no jax)
+    from asp_jax.sharding import host_device_flags  # noqa: E402  (before jax's backend starts)
 
     os.environ["XLA_FLAGS"] = host_device_flags(_N_DEVICES, os.environ.get("XLA_FLAGS", ""))
 
@@ -56,12 +56,13 @@ import jax  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
+from jax.sharding import Mesh, NamedSharding  # noqa: E402
+from jax.sharding import PartitionSpec as P  # noqa: E402
 from mujoco import rollout  # noqa: E402
 
 import asp_jax  # noqa: E402,F401  (sets XLA_FLAGS before jax initialises)
 from asp_jax import _runtime  # noqa: E402
 from asp_jax.envs.ur3e import PHYSICS, UR3e, task  # noqa: E402
-from asp_jax.sharding import batch_mesh, shard_batch  # noqa: E402
 from tests._ik import ik_distance  # noqa: E402  (repository root is on sys.path)
 
 # B >= 2048 can hang in an MJX program's first call (main thread in block_until_ready, every XLA pool
@@ -72,6 +73,58 @@ from tests._ik import ik_distance  # noqa: E402  (repository root is on sys.path
 # chain: the jaxlib 0.10.x batched-LAPACK pool deadlock asp_jax._runtime works around for QR only.
 FULL_B = (1, 4, 16, 64, 256, 1024, 2048)
 QUICK_B = (64, 1024)
+
+
+# -- the batch axis over N host devices (data parallel; batched envs need no communication) ----------
+
+
+def batch_mesh(n: int | None = None, axis: str = "batch"):
+    """A 1-D mesh over the first ``n`` CPU devices (all if None)."""
+    devices = jax.devices("cpu")
+    n = len(devices) if n is None else n
+    if n > len(devices):
+        raise ValueError(f"{n} devices asked for, jax has {len(devices)}; set XLA_FLAGS with "
+                         f"host_device_flags({n}) before jax starts")
+    return Mesh(np.array(devices[:n]), (axis,))
+
+
+def _spec(ndim: int, axis: int, name: str):
+    axis = axis % ndim
+    return P(*([None] * axis + [name]))
+
+
+def _shardings(mesh, tree, axes):
+    """NamedSharding per leaf: ``axes`` is one int for every leaf or a tuple, one int per top-level entry.
+    Leaves of rank 0 or whose batch axis is absent are replicated."""
+    name = mesh.axis_names[0]
+
+    def one(x, axis):
+        ndim = getattr(x, "ndim", 0)
+        if ndim == 0 or axis is None or not -ndim <= axis < ndim or x.shape[axis] == 0:
+            return NamedSharding(mesh, P())
+        if x.shape[axis] % mesh.size:
+            raise ValueError(f"batch axis {axis} of shape {x.shape} is not a multiple of {mesh.size} devices")
+        return NamedSharding(mesh, _spec(ndim, axis, name))
+
+    if isinstance(axes, int) or axes is None:
+        return jax.tree.map(lambda x: one(x, axes), tree)
+    if len(axes) != len(tree):
+        raise ValueError(f"{len(axes)} axes for {len(tree)} entries")
+    return type(tree)(jax.tree.map(lambda x, a=a: one(x, a), t) for t, a in zip(tree, axes))
+
+
+def shard_batch(fn, mesh, args: tuple, in_axes=0, out_axes=0, **jit_kwargs):
+    """``jax.jit(fn)`` with the batch axis of every input and output split over ``mesh`` (data parallel:
+    XLA partitions the program; batched envs need no communication), and ``args`` placed accordingly.
+
+    ``in_axes``/``out_axes``: the batch axis, one int for all leaves or a tuple with one int per positional
+    argument / output entry. Returns ``(jitted_fn, placed_args)``. A leaf with no batch axis (rank 0,
+    or size 0 such as MJX's empty constraint arrays) is replicated."""
+    in_sh = _shardings(mesh, tuple(args), in_axes)
+    placed = tuple(jax.device_put(a, s) for a, s in zip(args, in_sh))
+    out_shape = jax.eval_shape(fn, *args)
+    out_sh = _shardings(mesh, out_shape, out_axes)
+    return jax.jit(fn, in_shardings=in_sh, out_shardings=out_sh, **jit_kwargs), placed
 
 
 def _actions(key: jax.Array, T: int, B: int) -> jax.Array:

@@ -41,8 +41,39 @@ def run_dir(tmp_path_factory):
     d = tmp_path_factory.mktemp("cli")
     cfg = d / "tiny.yaml"
     cfg.write_text(TINY)
-    assert cli.main(["train", str(cfg), "--out", str(d / "run"), "--no-progress", "--set", "td3.expl_noise=0.3"]) == 0
+    assert cli.main(["train", str(cfg), "--out", str(d / "run"), "--no-progress", "--tensorboard",
+                     "--set", "td3.expl_noise=0.3"]) == 0
     return d / "run"
+
+
+def _scalars(event_dir) -> dict[str, list[tuple[int, float]]]:
+    """tag -> [(step, value)] of every TFRecord event file in ``event_dir`` (length, crc, Event, crc)."""
+    import struct
+
+    from tensorboardX.proto import event_pb2
+
+    out: dict[str, list] = {}
+    for f in sorted(event_dir.glob("events.out.tfevents.*")):
+        data, i = f.read_bytes(), 0
+        while i < len(data):
+            (n,) = struct.unpack("<Q", data[i:i + 8])
+            event = event_pb2.Event.FromString(data[i + 12:i + 12 + n])
+            i += 12 + n + 4
+            for v in event.summary.value:
+                out.setdefault(v.tag, []).append((event.step, v.simple_value))
+    return out
+
+
+def test_tensorboard_holds_the_metrics(run_dir):
+    """``--tensorboard`` writes every chunk's eval success (mean over seeds and per seed) next to metrics.csv."""
+    rows = list(csv.DictReader(open(run_dir / "metrics.csv")))
+    tags = _scalars(run_dir / "tensorboard")
+    for seed in (0, 1):
+        want = [(int(r["episode"]), float(r["eval_success"])) for r in rows if r["seed"] == str(seed)]
+        assert tags[f"eval_success/seed_{seed}"] == pytest.approx(want)
+    mean = {ep: np.mean([float(r["eval_success"]) for r in rows if r["episode"] == str(ep)]) for ep in (8, 16)}
+    assert tags["eval_success"] == pytest.approx(sorted(mean.items()))
+    assert {"bob_ep_len", "td3_critic_loss", "alice_ep_len"} <= set(tags)
 
 
 def test_train_writes_a_complete_run(run_dir):

@@ -11,8 +11,11 @@ from collections.abc import Callable
 from typing import Any
 
 from asp_jax.envs.base import GoalEnv, State
+from asp_jax.envs.pendulum import Pendulum
+from asp_jax.envs.pointmass import PointMass
+from asp_jax.envs.ur3e import UR3e
 
-_REGISTRY: dict[str, Callable[..., Any]] = {}
+_REGISTRY: dict[str, Callable[..., Any]] = {"pointmass": PointMass, "pendulum": Pendulum, "ur3e": UR3e}
 
 
 def register(name: str, factory: Callable[..., Any]) -> None:
@@ -20,13 +23,11 @@ def register(name: str, factory: Callable[..., Any]) -> None:
 
 
 def names() -> list[str]:
-    _load_builtin()
     return sorted(_REGISTRY)
 
 
 def make(name: str, **overrides: Any):
     """Builds a registered env; unknown names and options raise ``ValueError`` naming what is allowed."""
-    _load_builtin()
     if name not in _REGISTRY:
         raise ValueError(f"unknown env {name!r}; registered: {', '.join(sorted(_REGISTRY))}")
     factory = _REGISTRY[name]
@@ -39,34 +40,11 @@ def make(name: str, **overrides: Any):
 
 def make_from_config(env_cfg) -> Any:
     """Builds ``env_cfg.name`` with the fields of ``EnvConfig`` its factory accepts."""
-    _load_builtin()
     if env_cfg.name not in _REGISTRY:
         raise ValueError(f"unknown env {env_cfg.name!r}; registered: {', '.join(sorted(_REGISTRY))}")
     params = inspect.signature(_REGISTRY[env_cfg.name]).parameters
     kwargs = {k: getattr(env_cfg, k) for k in params if hasattr(env_cfg, k)}
     return _REGISTRY[env_cfg.name](**kwargs)
-
-
-_LOADED = False
-
-
-def _load_builtin() -> None:
-    global _LOADED
-    if _LOADED:
-        return
-    _LOADED = True
-    from asp_jax.envs.pointmass import PointMass
-
-    register("pointmass", PointMass)
-    # Later envs register themselves here when their modules exist.
-    for mod, cls, name in (("asp_jax.envs.pendulum", "Pendulum", "pendulum"), ("asp_jax.envs.ur3e", "UR3e", "ur3e")):
-        try:
-            module = __import__(mod, fromlist=[cls])
-        except ModuleNotFoundError as e:
-            if e.name != mod:
-                raise
-            continue
-        register(name, getattr(module, cls))
 
 
 __all__ = ["GoalEnv", "State", "make", "make_from_config", "names", "register"]

@@ -1,3 +1,5 @@
+# Learner validation only (python bench/validate_learners.py); `asp-jax train` runs goal curricula and
+# refuses curriculum none.
 # Pendulum-v1 with PPO: RL Baselines3 Zoo's tuned Pendulum-v1 hyperparameters (4 envs x 1024 steps per
 # rollout, minibatches of 64 (4096 / 64 = 64 per epoch), 10 epochs, gamma 0.9, GAE 0.95, lr 1e-3, clip
 # 0.2, no entropy bonus, 1e5 env steps) *without* the zoo's gSDE exploration, which we do not have:

@@ -1,3 +1,5 @@
+# Learner validation only (python bench/validate_learners.py); `asp-jax train` runs goal curricula and
+# refuses curriculum none.
 # Pendulum-v1 with TD3: RL Baselines3 Zoo's tuned Pendulum-v1 hyperparameters (20k steps, gamma 0.98,
 # learning_starts 10k, N(0, 0.1) action noise, lr 1e-3, 1 update per step, SB3 defaults otherwise:
 # batch 256, tau 0.005, policy delay 2, target noise 0.2 clipped at 0.5). Networks: 2 x 256 ReLU

@@ -5,7 +5,9 @@
 - :mod:`~asp_jax.envs.ur3e.chain`: :class:`ChainDynamics`, MuJoCo's ``implicitfast`` step for the arm as
   scalar JAX arithmetic (the env's ``physics="fast"``);
 - :mod:`~asp_jax.envs.ur3e.env`: :class:`UR3e`, the Brax/MJX env (registered with Brax as
-  ``asp_jax_ur3e`` and here as ``ur3e``).
+  ``asp_jax_ur3e`` and here as ``ur3e``);
+- :mod:`~asp_jax.envs.ur3e.playground`: :class:`UR3ePlayground`, the same env as a MuJoCo Playground
+  ``MjxEnv`` (optional: ``pip install -e .[playground]``; not imported here).
 """
 
 from asp_jax.envs.ur3e import task

@@ -1,0 +1,44 @@
+"""TensorBoard scalars of a run (``asp-jax train --tensorboard``), written through the host loop's
+``progress_fn`` into ``RUN/tensorboard/`` next to ``metrics.csv``, with tensorboardX (installed with brax).
+
+After every chunk, each metrics column (``asp_jax.rundir.METRIC_COLUMNS``: evaluation success as in
+thesis §7.1, Bob's and Alice's episode lengths, losses) as ``<column>`` (mean over seeds) and
+``<column>/seed_<seed>``, at step = episodes per seed. ``tensorboard --logdir RUN`` shows them.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import jax
+from tensorboardX import SummaryWriter
+
+from asp_jax.rundir import METRIC_COLUMNS
+
+SCALARS = [c for c in METRIC_COLUMNS if c not in ("seed", "episode")]
+
+
+class TensorBoard:
+    """A ``progress_fn`` for ``train.run`` / ``train.resume``; only process 0 writes."""
+
+    def __init__(self, run_dir: Path):
+        self.path, self.writer = Path(run_dir) / "tensorboard", None
+
+    def __call__(self, info: dict) -> None:
+        if jax.process_index() != 0:
+            return
+        if self.writer is None:  # at the first chunk: a run refused before it leaves no directory
+            self.writer = SummaryWriter(str(self.path))
+        step = int(info["episodes"])
+        for col in SCALARS:
+            values = {r["seed"]: float(r[col]) for r in info["rows"] if math.isfinite(r.get(col, math.nan))}
+            if values:
+                self.writer.add_scalar(col, sum(values.values()) / len(values), step)
+            for seed, v in values.items():
+                self.writer.add_scalar(f"{col}/seed_{seed}", v, step)
+        self.writer.flush()
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
