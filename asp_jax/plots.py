@@ -17,8 +17,6 @@ Several run directories on one figure compare experiments; each keeps its colour
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import re
 import textwrap
@@ -32,11 +30,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
-from asp_jax.errors import RunFileError
-from asp_jax.rundir import METRIC_COLUMNS, curriculum_files, read_config_dict
+from asp_jax.rundir import read_config_dict, read_curriculum, read_metrics_table
 
-COLUMNS = tuple(METRIC_COLUMNS)
-REQUIRED = ("seed", "episode", "env_steps", "eval_success")
 SMOOTH = 5  # evaluations in the moving average (thesis)
 REACHED, MISSED = "#1a9641", "#d7191c"
 DPI = 120
@@ -70,45 +65,11 @@ class Run:
 # Loading
 
 
-def _read_metrics(csv_path: Path) -> dict[str, np.ndarray]:
-    if not csv_path.is_file():
-        raise FileNotFoundError(f"{csv_path}: no metrics.csv, so {csv_path.parent} is not a run directory "
-                                "written by the trainer (or it has not evaluated yet)")
-    try:
-        text = csv_path.read_text()
-    except UnicodeDecodeError as e:
-        raise RunFileError(f"{csv_path}: not a text file (byte {e.start} is not UTF-8)") from None
-    reader = csv.reader(io.StringIO(text))
-    header = next(reader, None)
-    if header is None:
-        raise RunFileError(f"{csv_path}: empty file, expected a header row with {', '.join(COLUMNS)}")
-    header = [h.strip() for h in header]
-    missing = [c for c in REQUIRED if c not in header]
-    if missing:
-        raise RunFileError(f"{csv_path}: missing column(s) {', '.join(missing)}; header is {header}")
-    rows = []
-    for lineno, row in enumerate(reader, start=2):
-        if not row:
-            continue
-        if len(row) != len(header):
-            raise RunFileError(
-                f"{csv_path}, line {lineno}: {len(row)} fields, the header has {len(header)}")
-        try:
-            rows.append([float(v) if v.strip() else math.nan for v in row])
-        except ValueError:
-            raise RunFileError(f"{csv_path}, line {lineno}: a value is not a number: {row}") from None
-    if not rows:
-        raise RunFileError(f"{csv_path}: no evaluation rows yet (only a header)")
-    data = np.asarray(rows, dtype=np.float64)
-    cols = {h: data[:, i] for i, h in enumerate(header)}
-    return {c: cols.get(c, np.full(len(data), np.nan)) for c in dict.fromkeys(COLUMNS + tuple(header))}
-
-
 def load_run(path: str | Path, label: str | None = None) -> Run:
     path = Path(path)
     if not path.is_dir():
         raise FileNotFoundError(f"{path}: run directory does not exist")
-    cols = _read_metrics(path / "metrics.csv")
+    cols = read_metrics_table(path)
     cfg = read_config_dict(path)
     seeds = np.unique(cols["seed"][np.isfinite(cols["seed"])])
     episodes = np.unique(cols["episode"][np.isfinite(cols["episode"])])
@@ -234,38 +195,6 @@ def _curve_figure(runs: list[Run], column: str, out: Path, *, title: str, ylabel
 # Curriculum
 
 
-def load_curriculum(path: Path) -> dict[str, np.ndarray] | None:
-    """All ``curriculum/goals_*.npz`` chunks of a run in episode order; None if there are none."""
-    files = curriculum_files(path)
-    if not files:
-        return None
-    parts: dict[str, list[np.ndarray]] = {"episode": [], "goal": [], "success": [], "from_alice": []}
-    for f in files:
-        with np.load(f) as z:
-            missing = [k for k in parts if k not in z.files]
-            if missing:
-                raise ValueError(f"{f}: missing array(s) {', '.join(missing)}; it has {z.files}")
-            ep, goal = z["episode"], z["goal"]
-            if goal.ndim == 2:  # [S, E] scalar goals
-                goal = goal[..., None]
-            if goal.ndim != 3 or goal.shape[1] != ep.shape[0] or z["success"].shape != goal.shape[:2] \
-                    or z["from_alice"].shape != goal.shape[:2]:
-                raise ValueError(
-                    f"{f}: expected episode [E], goal [S, E, D], success and from_alice [S, E]; got "
-                    f"{ep.shape}, {goal.shape}, {z['success'].shape}, {z['from_alice'].shape}")
-            for k, v in (("episode", ep), ("goal", goal), ("success", z["success"]),
-                         ("from_alice", z["from_alice"])):
-                parts[k].append(v)
-    try:
-        out = {"episode": np.concatenate(parts["episode"])}
-        out.update({k: np.concatenate(parts[k], axis=1) for k in ("goal", "success", "from_alice")})
-    except ValueError as err:
-        raise ValueError(f"{path / 'curriculum'}: chunks disagree in seeds or goal size: {err}") from None
-    order = np.argsort(out["episode"], kind="stable")
-    return {"episode": out["episode"][order],
-            **{k: out[k][:, order] for k in ("goal", "success", "from_alice")}}
-
-
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "_", text).strip("_") or "run"
 
@@ -287,7 +216,7 @@ def _scatter(ax, pts: np.ndarray, ok: np.ndarray, rng: np.random.Generator, max_
 def curriculum_figure(run: Run, out: Path, *, seed_index: int = 0, frame_episodes: int = 1000,
                       max_frames: int = 8, max_points: int = 3000) -> Path | None:
     """Alice's goals of one seed, coloured by Bob's success; None when the run has no Alice goals."""
-    cur = load_curriculum(run.path)
+    cur = read_curriculum(run.path)
     if cur is None:
         return None
     n_seeds = cur["goal"].shape[0]
@@ -432,5 +361,5 @@ def summary_table(run_dirs: list[Path]) -> list[dict]:
     return rows
 
 
-__all__ = ["Run", "curriculum_figure", "load_curriculum", "load_run", "load_runs", "moving_average",
+__all__ = ["Run", "curriculum_figure", "load_run", "load_runs", "moving_average",
            "plot_runs", "summary_table"]

@@ -171,6 +171,43 @@ def read_rows(run_dir: Path) -> list[dict]:
         raise RunError(f"{path}{at}: not a metrics file as the trainer writes it ({e})") from None
 
 
+def read_metrics_table(run_dir: Path) -> dict[str, np.ndarray]:
+    """``metrics.csv`` column by column ([rows] float arrays, NaN for blanks), for readers that must also
+    take other versions' files (plots): every ``METRIC_COLUMNS`` entry (NaN where absent) and any other."""
+    csv_path = Path(run_dir) / "metrics.csv"
+    if not csv_path.is_file():
+        raise FileNotFoundError(f"{csv_path}: no metrics.csv, so {csv_path.parent} is not a run directory "
+                                "written by the trainer (or it has not evaluated yet)")
+    try:
+        text = csv_path.read_text()
+    except UnicodeDecodeError as e:
+        raise RunFileError(f"{csv_path}: not a text file (byte {e.start} is not UTF-8)") from None
+    reader = csv.reader(io.StringIO(text))
+    header = next(reader, None)
+    if header is None:
+        raise RunFileError(f"{csv_path}: empty file, expected a header row with {', '.join(METRIC_COLUMNS)}")
+    header = [h.strip() for h in header]
+    missing = [c for c in ("seed", "episode", "env_steps", "eval_success") if c not in header]
+    if missing:
+        raise RunFileError(f"{csv_path}: missing column(s) {', '.join(missing)}; header is {header}")
+    rows = []
+    for lineno, row in enumerate(reader, start=2):
+        if not row:
+            continue
+        if len(row) != len(header):
+            raise RunFileError(
+                f"{csv_path}, line {lineno}: {len(row)} fields, the header has {len(header)}")
+        try:
+            rows.append([float(v) if v.strip() else math.nan for v in row])
+        except ValueError:
+            raise RunFileError(f"{csv_path}, line {lineno}: a value is not a number: {row}") from None
+    if not rows:
+        raise RunFileError(f"{csv_path}: no evaluation rows yet (only a header)")
+    data = np.asarray(rows, dtype=np.float64)
+    cols = {h: data[:, i] for i, h in enumerate(header)}
+    return {c: cols.get(c, np.full(len(data), np.nan)) for c in dict.fromkeys(METRIC_COLUMNS + header)}
+
+
 # -- curriculum ----------------------------------------------------------------------------------------
 
 
@@ -193,6 +230,39 @@ def write_curriculum(run_dir: Path, out: dict, episodes_per_chunk: int) -> None:
 def curriculum_files(run_dir: Path) -> list[Path]:
     """The curriculum chunks in episode order."""
     return sorted((Path(run_dir) / "curriculum").glob("goals_*.npz"), key=lambda f: int(f.stem.split("_")[1]))
+
+
+def read_curriculum(run_dir: Path) -> dict[str, np.ndarray] | None:
+    """All ``curriculum/goals_*.npz`` chunks of a run in episode order; None if there are none."""
+    path = Path(run_dir)
+    files = curriculum_files(path)
+    if not files:
+        return None
+    parts: dict[str, list[np.ndarray]] = {"episode": [], "goal": [], "success": [], "from_alice": []}
+    for f in files:
+        with np.load(f) as z:
+            missing = [k for k in parts if k not in z.files]
+            if missing:
+                raise ValueError(f"{f}: missing array(s) {', '.join(missing)}; it has {z.files}")
+            ep, goal = z["episode"], z["goal"]
+            if goal.ndim == 2:  # [S, E] scalar goals
+                goal = goal[..., None]
+            if goal.ndim != 3 or goal.shape[1] != ep.shape[0] or z["success"].shape != goal.shape[:2] \
+                    or z["from_alice"].shape != goal.shape[:2]:
+                raise ValueError(
+                    f"{f}: expected episode [E], goal [S, E, D], success and from_alice [S, E]; got "
+                    f"{ep.shape}, {goal.shape}, {z['success'].shape}, {z['from_alice'].shape}")
+            for k, v in (("episode", ep), ("goal", goal), ("success", z["success"]),
+                         ("from_alice", z["from_alice"])):
+                parts[k].append(v)
+    try:
+        out = {"episode": np.concatenate(parts["episode"])}
+        out.update({k: np.concatenate(parts[k], axis=1) for k in ("goal", "success", "from_alice")})
+    except ValueError as err:
+        raise ValueError(f"{path / 'curriculum'}: chunks disagree in seeds or goal size: {err}") from None
+    order = np.argsort(out["episode"], kind="stable")
+    return {"episode": out["episode"][order],
+            **{k: out[k][:, order] for k in ("goal", "success", "from_alice")}}
 
 
 def truncate(run_dir: Path, episodes_done: int) -> None:

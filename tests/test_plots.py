@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from asp_jax import plots
+from asp_jax import plots, rundir
 from tests._rundir import write_run_dir
 
 C0, C1 = (31, 119, 180), (255, 127, 14)  # matplotlib's first two cycle colours: runs 1 and 2
@@ -73,7 +73,7 @@ def test_pointmass_curriculum(tmp_path, dim):
 def test_curriculum_uses_only_alice_goals_and_caps_frames(tmp_path):
     run = write_run_dir(tmp_path / "r", env="pointmass", dim=2, curriculum="asp", seeds=2, episodes=1000,
                         eval_every=100, chunk_episodes=300)
-    cur = plots.load_curriculum(run)
+    cur = rundir.read_curriculum(run)
     assert cur["goal"].shape == (2, 1000, 2) and (np.diff(cur["episode"]) == 1).all()
     fig = plots.curriculum_figure(plots.load_run(run), tmp_path / "c.png", frame_episodes=100, max_frames=3)
     _check_png(fig)
@@ -128,7 +128,7 @@ def test_bad_metrics_are_clear_errors(tmp_path):
     (run / "metrics.csv").write_text("seed,episode\n0,100\n")
     with pytest.raises(ValueError, match="missing column.*env_steps"):
         plots.load_run(run)
-    (run / "metrics.csv").write_text(",".join(plots.COLUMNS) + "\n")
+    (run / "metrics.csv").write_text(",".join(rundir.METRIC_COLUMNS) + "\n")
     with pytest.raises(ValueError, match="no evaluation rows"):
         plots.load_run(run)
 
