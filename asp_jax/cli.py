@@ -122,7 +122,9 @@ def cmd_sweep(args) -> int:
     _auto_host_devices(args.trials)  # one CPU device per trial of a group, as for seeds in 'train'
     out = args.out or Path("runs") / f"sweep-{cfg.name}"
     summary = sweep.run(cfg, out, trials=args.trials, space_name=args.space, rng_seed=args.sample_seed,
-                        rank_last=args.rank_last, progress=not args.no_progress)
+                        rank_last=args.rank_last, progress=not args.no_progress, grid=args.grid,
+                        seeds_per_trial=args.seeds_per_trial, objective=args.objective, target=args.target,
+                        budget_s=args.budget_s, stop_at_target=args.stop_at_target)
     sweep.print_ranking(summary)
     return 0
 
@@ -225,9 +227,19 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Random search: trials sharing static shapes train as one vmapped program.")
     p.add_argument("config", type=Path, help="experiment YAML the trials start from")
     p.add_argument("--trials", type=int, default=30, help="number of trials (thesis: ~30)")
-    p.add_argument("--space", default="thesis", choices=("thesis", "traced"),
+    p.add_argument("--space", default="thesis",
                    help="thesis: every range of Table 7.1; traced: only learning rate, noise, entropy and "
-                        "train frequency (one program for all trials)")
+                        "train frequency (one program for all trials); or a YAML file of fields and ranges "
+                        "(e.g. configs/sweeps/ur3e_fast.yaml)")
+    p.add_argument("--grid", action="store_true", help="every combination of the space's choices, not --trials samples")
+    p.add_argument("--seeds-per-trial", type=int, default=1, metavar="N",
+                   help="train each trial with N seeds (train.seed ...) as its own program")
+    p.add_argument("--objective", default="final", choices=("final", "time"),
+                   help="final: rank by eval success; time: by wall-clock seconds (compile included) until the "
+                        "mean eval success of a trial's seeds reaches --target")
+    p.add_argument("--target", type=float, default=0.8, help="eval success of --objective time (default 0.8)")
+    p.add_argument("--budget-s", type=float, metavar="S", help="stop each trial after S seconds")
+    p.add_argument("--stop-at-target", action="store_true", help="stop each trial once it reaches --target")
     p.add_argument("--sample-seed", type=int, default=0, help="seed of the random search itself")
     p.add_argument("--rank-last", type=int, default=3, help="rank by mean eval success of the last K evaluations")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")

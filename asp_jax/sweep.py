@@ -15,15 +15,29 @@ Output directory::
                    trials.json: each trial's values, since config.yaml holds only the shared ones)
     sweep.json     the search space, the trials and the ranking
 
-Ranking: mean evaluation success over the last ``rank_last`` evaluations (default 3), ties broken by the
-mean over all evaluations.
+Ranking (``objective="final"``): mean evaluation success over the last ``rank_last`` evaluations (default 3),
+ties broken by the mean over all evaluations.
+
+Time to success (``objective="time"``, issue 17): each trial trains ``seeds_per_trial`` seeds (the same seeds
+``train.seed ...`` for every trial, so trials differ only in their values) as its own program, and is ranked
+by the wall-clock seconds, compilation included, until the mean evaluation success over its seeds first
+reaches ``target``; trials that never reach it follow, ranked by their best mean. A trial stops at the
+target (``stop_at_target``) or after ``budget_s`` seconds, through the host loop's ``progress_fn``.
+
+Search spaces: ``thesis`` (Table 7.1), ``traced``, or a YAML file mapping config fields to ``{choice: [...]}``,
+``{log: [low, high]}``, ``{uniform: [low, high]}`` or ``{int: [low, high]}`` (e.g.
+``configs/sweeps/ur3e_fast.yaml``). ``grid=True`` runs every combination of a space of choices, in order,
+instead of ``trials`` random samples.
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import io
+import itertools
 import math
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -32,7 +46,7 @@ import numpy as np
 
 from asp_jax import config as C
 from asp_jax.errors import UserError
-from asp_jax.files import atomic_write_json, atomic_write_text
+from asp_jax.files import atomic_write_json, atomic_write_text, read_text
 
 
 @dataclass(frozen=True)
@@ -77,10 +91,77 @@ SPACES = {
 }
 
 
+# what ``_set_traced`` can write into a trial's state (one program can vary these across trials)
+TRACED_FIELDS = ("td3.actor_lr", "td3.expl_noise", "td3.train_freq", "ppo.ent_coef")
+_KINDS = ("choice", "log", "uniform", "int")
+
+
+def load_space(path: Path) -> tuple[Param, ...]:
+    """A search space from YAML: ``field: {choice: [...]}`` or ``field: {log|uniform|int: [low, high]}``."""
+    try:
+        raw = C._yaml_load(read_text(path, "search space"))
+    except Exception as e:  # noqa: BLE001  (yaml errors and unreadable files: one line)
+        raise UserError(f"{path}: cannot read the search space: {str(e).splitlines()[0]}") from None
+    if not isinstance(raw, dict) or not raw:
+        raise UserError(f"{path}: a search space is a mapping of config fields to {{choice: [...]}} or "
+                        f"{{log|uniform|int: [low, high]}}")
+    known = {name for name, *_ in C.field_docs()}
+    out = []
+    for field, spec in raw.items():
+        if field not in known:
+            raise UserError(f"{path}: {field!r} is not a config field (see 'asp-jax config --fields')")
+        if not isinstance(spec, dict) or len(spec) != 1 or next(iter(spec)) not in _KINDS:
+            raise UserError(f"{path}: {field}: expected one of {', '.join(f'{{{k}: ...}}' for k in _KINDS)}, "
+                            f"got {spec!r}")
+        kind, arg = next(iter(spec.items()))
+        traced = field in TRACED_FIELDS
+        if kind == "choice":
+            if not isinstance(arg, list) or not arg:
+                raise UserError(f"{path}: {field}: choice needs a non-empty list, got {arg!r}")
+            out.append(Param(field, "choice", choices=tuple(arg), traced=traced))
+        else:
+            if not (isinstance(arg, list) and len(arg) == 2 and all(isinstance(a, (int, float)) for a in arg)
+                    and arg[0] <= arg[1] and (kind != "log" or arg[0] > 0)):
+                raise UserError(f"{path}: {field}: {kind} needs [low, high] with low <= high"
+                                f"{' and low > 0' if kind == 'log' else ''}, got {arg!r}")
+            out.append(Param(field, kind, float(arg[0]), float(arg[1]), traced=traced))
+    return tuple(out)
+
+
 def space_for(cfg: C.Config, name: str) -> tuple[Param, ...]:
     if name not in SPACES:
-        raise UserError(f"--space {name!r}: expected one of {', '.join(SPACES)}")
+        if name.endswith((".yaml", ".yml")) or Path(name).is_file():
+            return load_space(Path(name))
+        raise UserError(f"--space {name!r}: expected one of {', '.join(SPACES)} or a YAML file")
     return tuple(p for p in SPACES[name] if not p.asp_only or cfg.curriculum.name == "asp")
+
+
+def grid_trials(cfg: C.Config, space: tuple[Param, ...]) -> list[dict]:
+    """Every combination of a space of choices (first field varies slowest), validated."""
+    if any(p.kind != "choice" for p in space):
+        raise UserError("--grid needs a space of choices only; "
+                        f"not: {', '.join(p.field for p in space if p.kind != 'choice')}")
+    out = [dict(zip([p.field for p in space], combo)) for combo in itertools.product(*[p.choices for p in space])]
+    for i, values in enumerate(out):
+        try:
+            cfg.replace(**values)
+        except C.ConfigError as e:
+            raise UserError(f"grid trial {i}: {values} make an invalid config: {e}") from None
+    return out
+
+
+def time_to(rows: list[dict], seeds: list[int], target: float, compile_s: float) -> tuple[float, int, int] | None:
+    """(wall seconds incl. compilation, episode, mean env steps) at the first evaluation whose mean success over
+    ``seeds`` reaches ``target``, or None."""
+    by_ep: dict[int, list[dict]] = {}
+    for r in rows:
+        if r["seed"] in seeds:
+            by_ep.setdefault(r["episode"], []).append(r)
+    for ep in sorted(by_ep):
+        rs = by_ep[ep]
+        if len(rs) == len(seeds) and np.mean([r["eval_success"] for r in rs]) >= target:
+            return round(compile_s + rs[0]["wall_time"], 2), ep, int(np.mean([r["env_steps"] for r in rs]))
+    return None
 
 
 def sample_trials(cfg: C.Config, space: tuple[Param, ...], trials: int, rng_seed: int) -> list[dict]:
@@ -123,7 +204,9 @@ def _set_traced(state, prog, values: list[dict]):
 
 
 def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", rng_seed: int = 0,
-        rank_last: int = 3, progress: bool = True) -> dict:
+        rank_last: int = 3, progress: bool = True, grid: bool = False, seeds_per_trial: int = 1,
+        objective: str = "final", target: float = 0.8, budget_s: float | None = None,
+        stop_at_target: bool = False) -> dict:
     from asp_jax import train
 
     out_dir = Path(out_dir)
@@ -131,47 +214,95 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
         raise train.RunError(f"{out_dir}: already holds a sweep; use another --out")
     if cfg.curriculum.name == "none":
         raise UserError("sweep needs a curriculum run (random, asp or her), not curriculum none")
+    if objective not in ("final", "time"):
+        raise UserError(f"--objective {objective!r}: expected final or time")
+    if seeds_per_trial < 1:
+        raise UserError(f"--seeds-per-trial {seeds_per_trial}: must be >= 1")
+    if not 0.0 < target <= 1.0:
+        raise UserError(f"--target {target}: must be in (0, 1]")
+    if budget_s is not None and budget_s <= 0:
+        raise UserError(f"--budget-s {budget_s}: must be > 0")
     space = space_for(cfg, space_name)
-    if any(p.field == "td3.train_freq" for p in space):
+    if space_name == "thesis" and any(p.field == "td3.train_freq" for p in space):
         cfg = cfg.replace(**{"td3.train_freq_unit": "episode"})  # Table 7.1: [1-100] updates per episode
-    values = sample_trials(cfg, space, trials, rng_seed)
-    groups = group_trials(space, values)
+    values = grid_trials(cfg, space) if grid else sample_trials(cfg, space, trials, rng_seed)
+    trials = len(values)
+    own_program = objective == "time" or seeds_per_trial > 1
+    if own_program:  # one program per trial: its wall-clock is its own, and its seeds are train.seed + j
+        space = tuple(dataclasses.replace(p, traced=False) for p in space)
+        groups = [[i] for i in range(trials)]
+    else:
+        groups = group_trials(space, values)
     out_dir.mkdir(parents=True, exist_ok=True)
     static = [p.field for p in space if not p.traced]
     results = []
     for g, idx in enumerate(groups):
         first = values[idx[0]]
-        gcfg = cfg.replace(**{f: first[f] for f in static}, **{"train.seeds": len(idx), "name": f"{cfg.name}-g{g}"})
-        seeds = [cfg.train.seed + i for i in idx]
+        n_seeds = seeds_per_trial if own_program else len(idx)
+        gcfg = cfg.replace(**{f: first[f] for f in static}, **{"train.seeds": n_seeds, "name": f"{cfg.name}-g{g}"})
+        seeds = [cfg.train.seed + j for j in range(n_seeds)] if own_program else [cfg.train.seed + i for i in idx]
         if progress:
             print(f"sweep: group {g + 1}/{len(groups)}: trials {idx} ({', '.join(f'{f}={first[f]}' for f in static)})")
-        train.run(gcfg, out_dir / f"group_{g}", progress=progress, plots=False,
-                  seeds=seeds, init_hook=lambda st, prog, idx=idx: _set_traced(st, prog, [values[i] for i in idx]),
-                  traced_train_freq=any(p.field == "td3.train_freq" and p.traced for p in space))
+        t0 = time.perf_counter()
+
+        def stop(info, t0=t0):
+            if budget_s is not None and time.perf_counter() - t0 >= budget_s:
+                return False
+            if stop_at_target and float(np.mean(info["eval_success"])) >= target:
+                return False
+            return None
+
+        summary = train.run(gcfg, out_dir / f"group_{g}", progress=progress, plots=False, seeds=seeds,
+                            init_hook=None if own_program else
+                            (lambda st, prog, idx=idx: _set_traced(st, prog, [values[i] for i in idx])),
+                            traced_train_freq=any(p.field == "td3.train_freq" and p.traced for p in space),
+                            progress_fn=stop)
         atomic_write_json(out_dir / f"group_{g}" / "trials.json",
-                          [{"trial": i, "seed": cfg.train.seed + i, **values[i]} for i in idx])
+                          [{"trial": i, "seeds": seeds if own_program else [cfg.train.seed + i], **values[i]}
+                           for i in idx])
         rows = train._read_rows(out_dir / f"group_{g}" / "metrics.csv")
         for i in idx:
-            ev = [r["eval_success"] for r in rows if r["seed"] == cfg.train.seed + i]
-            results.append({"trial": i, "seed": cfg.train.seed + i, "group": g, **values[i],
-                             "final_eval_success": ev[-1], "best_eval_success": max(ev),
-                             "rank_score": float(np.mean(ev[-rank_last:])), "mean_eval_success": float(np.mean(ev))})
+            mine = seeds if own_program else [cfg.train.seed + i]
+            by_ep: dict[int, list[float]] = {}
+            for r in rows:
+                if r["seed"] in mine:
+                    by_ep.setdefault(r["episode"], []).append(r["eval_success"])
+            ev = [float(np.mean(by_ep[e])) for e in sorted(by_ep)]
+            reached = time_to(rows, mine, target, summary["compile_seconds"])
+            results.append({"trial": i, "seed": mine[0], "group": g, **values[i],
+                            "final_eval_success": ev[-1], "best_eval_success": max(ev),
+                            "rank_score": float(np.mean(ev[-rank_last:])), "mean_eval_success": float(np.mean(ev)),
+                            "episodes": sorted(by_ep)[-1], "compile_seconds": summary["compile_seconds"],
+                            "time_to_target_s": reached[0] if reached else math.nan,
+                            "episodes_to_target": reached[1] if reached else math.nan,
+                            "env_steps_to_target": reached[2] if reached else math.nan})
     results.sort(key=lambda r: r["trial"])
-    ranked = sorted(results, key=lambda r: (-r["rank_score"], -r["mean_eval_success"], r["trial"]))
+    if objective == "time":
+        key = lambda r: (math.isnan(r["time_to_target_s"]), r["time_to_target_s"] if not math.isnan(
+            r["time_to_target_s"]) else -r["best_eval_success"], r["trial"])
+    else:
+        key = lambda r: (-r["rank_score"], -r["mean_eval_success"], r["trial"])
+    ranked = sorted(results, key=key)
     best = ranked[0]
     best_cfg = cfg.replace(**{p.field: best[p.field] for p in space}, **{"train.seed": best["seed"]})
     fields = ["trial", "seed", "group", *[p.field for p in space], "final_eval_success", "best_eval_success",
-              "rank_score", "mean_eval_success"]
+              "rank_score", "mean_eval_success", "episodes", "compile_seconds", "time_to_target_s",
+              "episodes_to_target", "env_steps_to_target"]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
     w.writeheader()
     w.writerows(results)
     atomic_write_text(out_dir / "trials.csv", buf.getvalue())
-    header = (f"# best of {trials} trials ({space_name} space) of {cfg.name}: trial {best['trial']}, "
-              f"eval success {best['rank_score']:.3f} (mean of the last {rank_last} evaluations)\n")
+    if objective == "time":
+        score = (f"{best['time_to_target_s']:.0f} s to mean eval success {target}" if not
+                 math.isnan(best["time_to_target_s"]) else f"never reached {target}; best {best['best_eval_success']:.3f}")
+    else:
+        score = f"eval success {best['rank_score']:.3f} (mean of the last {rank_last} evaluations)"
+    header = f"# best of {trials} trials ({space_name} space) of {cfg.name}: trial {best['trial']}, {score}\n"
     atomic_write_text(out_dir / "best.yaml", header + C.dump(best_cfg))
     summary = {"config": cfg.name, "trials": trials, "space": [p.describe() for p in space], "groups": groups,
-               "results": results, "ranking": [r["trial"] for r in ranked], "best": best,
+               "objective": objective, "target": target, "seeds_per_trial": seeds_per_trial, "budget_s": budget_s,
+               "grid": grid, "results": results, "ranking": [r["trial"] for r in ranked], "best": best,
                "best_config": str(out_dir / "best.yaml"), "columns": fields}
     atomic_write_json(out_dir / "sweep.json", summary)
     return summary

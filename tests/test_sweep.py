@@ -81,3 +81,65 @@ def test_sweep_rejects_bad_input(tmp_path, capsys):
     cfg_path.write_text(C.dump(tiny()))
     assert main(["sweep", str(cfg_path), "--trials", "0"]) == 2
     assert "--trials 0" in capsys.readouterr().err
+
+
+def test_time_objective_grid_of_a_space_file(tmp_path):
+    """A YAML space, its grid, N seeds per trial as one program each, ranked by time to the target (computed
+    here from the written rows), a budget that stops trials through the host loop's progress_fn."""
+    space = tmp_path / "space.yaml"
+    space.write_text("td3.batch_size: {choice: [8, 16]}\ntd3.actor_lr: {choice: [0.001, 0.0001]}\n")
+    base = C.from_dict(C.apply_overrides(TINY, {"curriculum.name": "her", "train.episodes": 24}))
+    s = sweep.run(base, tmp_path / "sw", trials=1, space_name=str(space), grid=True, seeds_per_trial=2,
+                  objective="time", target=0.2, progress=False)
+    assert [(r["td3.batch_size"], r["td3.actor_lr"]) for r in s["results"]] == [
+        (8, 0.001), (8, 0.0001), (16, 0.001), (16, 0.0001)]
+    assert s["groups"] == [[0], [1], [2], [3]]
+    for r in s["results"]:
+        rows = train._read_rows(tmp_path / "sw" / f"group_{r['group']}" / "metrics.csv")
+        assert sorted({x["seed"] for x in rows}) == [0, 1]
+        means = {}
+        for x in rows:
+            means.setdefault(x["episode"], []).append(x["eval_success"])
+        hit = [e for e in sorted(means) if np.mean(means[e]) >= 0.2]
+        if hit:
+            wall = next(x["wall_time"] for x in rows if x["episode"] == hit[0])
+            assert r["episodes_to_target"] == hit[0]
+            assert r["time_to_target_s"] == pytest.approx(r["compile_seconds"] + wall, abs=0.01)
+        else:
+            assert np.isnan(r["time_to_target_s"])
+    reached = [r for r in s["results"] if not np.isnan(r["time_to_target_s"])]
+    if reached:
+        assert s["best"]["time_to_target_s"] == min(r["time_to_target_s"] for r in reached)
+    # trial 2 of the grid equals a plain 2-seed run of its config
+    plain = base.replace(**{"td3.batch_size": 16, "td3.actor_lr": 0.001, "train.seeds": 2})
+    train.run(plain, tmp_path / "plain", progress=False, plots=False)
+    a = _strip(train._read_rows(tmp_path / "plain" / "metrics.csv"))
+    b = _strip(train._read_rows(tmp_path / "sw" / "group_2" / "metrics.csv"))
+    np.testing.assert_equal(a, b)  # NaN columns (no Alice) compare equal here
+
+    # a budget stops each trial after its first chunk
+    s = sweep.run(base, tmp_path / "sw2", trials=1, space_name=str(space), grid=True, seeds_per_trial=1,
+                  objective="time", target=1.0, budget_s=1e-6, progress=False)
+    assert {r["episodes"] for r in s["results"]} == {8}
+
+
+def _strip(rows):
+    return [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]
+
+
+@pytest.mark.parametrize("text, msg", [
+    ("td3.batch: {choice: [8]}\n", "not a config field"),
+    ("td3.batch_size: [8, 16]\n", "expected one of"),
+    ("td3.actor_lr: {log: [0.0, 1.0]}\n", "low > 0"),
+    ("td3.batch_size: {choice: []}\n", "non-empty list"),
+    ("td3.batch_size: {choice: [0]}\n", "invalid config"),
+    (": :\n", "cannot read the search space"),
+])
+def test_space_file_errors_are_one_line(tmp_path, capsys, text, msg):
+    space = tmp_path / "space.yaml"
+    space.write_text(text)
+    cfg_path = tmp_path / "tiny.yaml"
+    cfg_path.write_text(C.dump(tiny()))
+    assert main(["sweep", str(cfg_path), "--space", str(space), "--grid", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert msg in err and len(err.splitlines()) == 1
