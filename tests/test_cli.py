@@ -69,10 +69,13 @@ def test_tensorboard_holds_the_metrics(run_dir):
     rows = list(csv.DictReader(open(run_dir / "metrics.csv")))
     tags = _scalars(run_dir / "tensorboard")
     for seed in (0, 1):
+        got = tags[f"eval_success/seed_{seed}"]
         want = [(int(r["episode"]), float(r["eval_success"])) for r in rows if r["seed"] == str(seed)]
-        assert tags[f"eval_success/seed_{seed}"] == pytest.approx(want)
-    mean = {ep: np.mean([float(r["eval_success"]) for r in rows if r["episode"] == str(ep)]) for ep in (8, 16)}
-    assert tags["eval_success"] == pytest.approx(sorted(mean.items()))
+        assert [s for s, _ in got] == [s for s, _ in want] == [8, 16]
+        assert [v for _, v in got] == pytest.approx([v for _, v in want])
+    mean = [np.mean([float(r["eval_success"]) for r in rows if r["episode"] == str(ep)]) for ep in (8, 16)]
+    assert [s for s, _ in tags["eval_success"]] == [8, 16]
+    assert [v for _, v in tags["eval_success"]] == pytest.approx(mean)
     assert {"bob_ep_len", "td3_critic_loss", "alice_ep_len"} <= set(tags)
 
 
