@@ -301,7 +301,7 @@ def test_policy_act_drives_the_gym_arm_as_the_mjx_env():
     spec = td3.from_config(cfg.td3, env.obs_dim + env.goal_dim, env.action_dim)
     bob = td3.init(spec, jax.random.PRNGKey(3))
     act = lambda o: td3.act(spec, bob, o)  # noqa: E731
-    pi = policy.Policy(cfg, env, act, seed=0, step=None)
+    pi = policy.Policy(env, act, seed=0, step=None)
     steps, goal = 10, jnp.array([0.5, 0.3, 0.05])  # far from home: no success in 10 steps
 
     def roll(goal):
