@@ -119,7 +119,9 @@ def cmd_sweep(args) -> int:
     if args.trials < 1:
         raise UserError(f"--trials {args.trials}: must be >= 1")
     cfg = _load_config(args)
-    _auto_host_devices(args.trials)  # one CPU device per trial of a group, as for seeds in 'train'
+    # one CPU device per program seed, as in 'train': a trial's seeds, or the trials of a group
+    own_program = args.seeds_per_trial > 1 or args.objective == "time"
+    _auto_host_devices(args.seeds_per_trial if own_program else args.trials)
     out = args.out or Path("runs") / f"sweep-{cfg.name}"
     summary = sweep.run(cfg, out, trials=args.trials, space_name=args.space, rng_seed=args.sample_seed,
                         rank_last=args.rank_last, progress=not args.no_progress, grid=args.grid,
