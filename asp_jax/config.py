@@ -127,6 +127,8 @@ class TD3Config:
     train_freq_unit: str = _f("step", choices=("step", "episode"))
     learning_starts: int = _f(0, lo=0, doc="transitions per seed before updates start")
     max_grad_norm: float = _f(0.0, lo=0.0, doc="global gradient-norm clip (0 = off; Table 5.2 DDPG: 1.0)")
+    action_l2: float = _f(0.0, lo=0.0, doc="actor loss + action_l2 x mean(a^2), policy units (HER's action "
+                                          "penalty, Andrychowicz et al. 2017; 0 = off, the thesis)")
 
 
 @dataclass(frozen=True)

@@ -26,8 +26,9 @@ target (``stop_at_target``) or after ``budget_s`` seconds, through the host loop
 
 Search spaces: ``thesis`` (Table 7.1), ``traced``, or a YAML file mapping config fields to ``{choice: [...]}``,
 ``{log: [low, high]}``, ``{uniform: [low, high]}`` or ``{int: [low, high]}`` (e.g.
-``configs/sweeps/ur3e_fast.yaml``). ``grid=True`` runs every combination of a space of choices, in order,
-instead of ``trials`` random samples.
+``configs/sweeps/ur3e_fast_stage1.yaml``). ``grid=True`` runs every combination of a space of choices, in
+order, instead of ``trials`` random samples. A YAML *list* of mappings names the trials one by one (fields a
+trial leaves out keep the base config's value), e.g. one factor at a time against the base config.
 """
 
 from __future__ import annotations
@@ -128,6 +129,25 @@ def load_space(path: Path) -> tuple[Param, ...]:
     return tuple(out)
 
 
+def load_trial_list(path: Path) -> list[dict] | None:
+    """A space file that is a YAML list of mappings (``- {td3.hidden: 128}``) names its trials explicitly
+    (e.g. one factor at a time against a baseline); None for a space of ranges."""
+    try:
+        raw = C._yaml_load(read_text(path, "search space"))
+    except Exception:  # noqa: BLE001  (load_space reports it)
+        return None
+    if not isinstance(raw, list):
+        return None
+    if not raw or not all(isinstance(t, dict) for t in raw):
+        raise UserError(f"{path}: a list of trials must hold mappings of config fields to values")
+    known = {name for name, *_ in C.field_docs()}
+    for i, t in enumerate(raw):
+        bad = [f for f in t if f not in known]
+        if bad:
+            raise UserError(f"{path}: trial {i}: {bad[0]!r} is not a config field (see 'asp-jax config --fields')")
+    return raw
+
+
 def space_for(cfg: C.Config, name: str) -> tuple[Param, ...]:
     if name not in SPACES:
         if name.endswith((".yaml", ".yml")) or Path(name).is_file():
@@ -222,10 +242,23 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
         raise UserError(f"--target {target}: must be in (0, 1]")
     if budget_s is not None and budget_s <= 0:
         raise UserError(f"--budget-s {budget_s}: must be > 0")
-    space = space_for(cfg, space_name)
+    space = space_for(cfg, space_name) if space_name in SPACES or load_trial_list(Path(space_name)) is None else ()
     if space_name == "thesis" and any(p.field == "td3.train_freq" for p in space):
         cfg = cfg.replace(**{"td3.train_freq_unit": "episode"})  # Table 7.1: [1-100] updates per episode
-    values = grid_trials(cfg, space) if grid else sample_trials(cfg, space, trials, rng_seed)
+    listed = load_trial_list(Path(space_name)) if space_name not in SPACES else None
+    if listed is not None:  # explicit trials: every field any trial sets, the base config's value elsewhere
+        fields = list(dict.fromkeys(f for t in listed for f in t))
+        base = C.to_dict(cfg)
+        default = {f: base[f.split(".")[0]][f.split(".")[1]] if "." in f else base[f] for f in fields}
+        values = [{f: t.get(f, default[f]) for f in fields} for t in listed]
+        space = tuple(Param(f, "choice", choices=tuple(dict.fromkeys(v[f] for v in values))) for f in fields)
+        for i, v in enumerate(values):
+            try:
+                cfg.replace(**v)
+            except C.ConfigError as e:
+                raise UserError(f"trial {i}: {v} make an invalid config: {e}") from None
+    else:
+        values = grid_trials(cfg, space) if grid else sample_trials(cfg, space, trials, rng_seed)
     trials = len(values)
     own_program = objective == "time" or seeds_per_trial > 1
     if own_program:  # one program per trial: its wall-clock is its own, and its seeds are train.seed + j
@@ -235,6 +268,42 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
         groups = group_trials(space, values)
     out_dir.mkdir(parents=True, exist_ok=True)
     static = [p.field for p in space if not p.traced]
+    def publish(results: list[dict], complete: bool) -> dict:
+        """trials.csv, best.yaml and sweep.json of the trials done so far (after every group, so a
+        stopped sweep keeps its finished trials)."""
+        results = sorted(results, key=lambda r: r["trial"])
+        if objective == "time":
+            key = lambda r: (math.isnan(r["time_to_target_s"]), r["time_to_target_s"] if not math.isnan(
+                r["time_to_target_s"]) else -r["best_eval_success"], r["trial"])
+        else:
+            key = lambda r: (-r["rank_score"], -r["mean_eval_success"], r["trial"])
+        ranked = sorted(results, key=key)
+        best = ranked[0]
+        best_cfg = cfg.replace(**{p.field: best[p.field] for p in space}, **{"train.seed": best["seed"]})
+        fields = ["trial", "seed", "group", *[p.field for p in space], "final_eval_success", "best_eval_success",
+                  "rank_score", "mean_eval_success", "episodes", "compile_seconds", "time_to_target_s",
+                  "episodes_to_target", "env_steps_to_target"]
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
+        w.writeheader()
+        w.writerows(results)
+        atomic_write_text(out_dir / "trials.csv", buf.getvalue())
+        if objective == "time":
+            t_best = best["time_to_target_s"]
+            score = (f"{t_best:.0f} s to mean eval success {target}" if not math.isnan(t_best)
+                     else f"never reached {target}; best {best['best_eval_success']:.3f}")
+        else:
+            score = f"eval success {best['rank_score']:.3f} (mean of the last {rank_last} evaluations)"
+        header = f"# best of {trials} trials ({space_name} space) of {cfg.name}: trial {best['trial']}, {score}\n"
+        atomic_write_text(out_dir / "best.yaml", header + C.dump(best_cfg))
+        summary = {"config": cfg.name, "trials": trials, "space": [p.describe() for p in space], "groups": groups,
+                   "objective": objective, "target": target, "seeds_per_trial": seeds_per_trial, "budget_s": budget_s,
+                   "grid": grid, "complete": complete, "trials_done": len(results), "results": results,
+                   "ranking": [r["trial"] for r in ranked], "best": best,
+                   "best_config": str(out_dir / "best.yaml"), "columns": fields}
+        atomic_write_json(out_dir / "sweep.json", summary)
+        return summary
+
     results = []
     for g, idx in enumerate(groups):
         first = values[idx[0]]
@@ -276,36 +345,9 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
                             "time_to_target_s": reached[0] if reached else math.nan,
                             "episodes_to_target": reached[1] if reached else math.nan,
                             "env_steps_to_target": reached[2] if reached else math.nan})
-    results.sort(key=lambda r: r["trial"])
-    if objective == "time":
-        key = lambda r: (math.isnan(r["time_to_target_s"]), r["time_to_target_s"] if not math.isnan(
-            r["time_to_target_s"]) else -r["best_eval_success"], r["trial"])
-    else:
-        key = lambda r: (-r["rank_score"], -r["mean_eval_success"], r["trial"])
-    ranked = sorted(results, key=key)
-    best = ranked[0]
-    best_cfg = cfg.replace(**{p.field: best[p.field] for p in space}, **{"train.seed": best["seed"]})
-    fields = ["trial", "seed", "group", *[p.field for p in space], "final_eval_success", "best_eval_success",
-              "rank_score", "mean_eval_success", "episodes", "compile_seconds", "time_to_target_s",
-              "episodes_to_target", "env_steps_to_target"]
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=fields, lineterminator="\n")
-    w.writeheader()
-    w.writerows(results)
-    atomic_write_text(out_dir / "trials.csv", buf.getvalue())
-    if objective == "time":
-        score = (f"{best['time_to_target_s']:.0f} s to mean eval success {target}" if not
-                 math.isnan(best["time_to_target_s"]) else f"never reached {target}; best {best['best_eval_success']:.3f}")
-    else:
-        score = f"eval success {best['rank_score']:.3f} (mean of the last {rank_last} evaluations)"
-    header = f"# best of {trials} trials ({space_name} space) of {cfg.name}: trial {best['trial']}, {score}\n"
-    atomic_write_text(out_dir / "best.yaml", header + C.dump(best_cfg))
-    summary = {"config": cfg.name, "trials": trials, "space": [p.describe() for p in space], "groups": groups,
-               "objective": objective, "target": target, "seeds_per_trial": seeds_per_trial, "budget_s": budget_s,
-               "grid": grid, "results": results, "ranking": [r["trial"] for r in ranked], "best": best,
-               "best_config": str(out_dir / "best.yaml"), "columns": fields}
-    atomic_write_json(out_dir / "sweep.json", summary)
-    return summary
+        if g + 1 < len(groups):
+            publish(results, complete=False)
+    return publish(results, complete=True)
 
 
 def print_ranking(summary: dict, top: int = 10) -> None:

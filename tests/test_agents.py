@@ -154,6 +154,28 @@ def test_update_is_critic_then_delayed_actor_step_and_block_equals_updates():
         td3.update_block(spec, state, [b1], [k1])
 
 
+def test_action_l2_adds_the_mean_squared_action_to_the_actor_loss():
+    """HER's action penalty: loss = -mean Q_1(s, mu(s)) + l2 mean(mu(s)^2), and its gradient pulls the
+    policy's outputs towards 0 (checked against the penalty-free step on the same state and batch)."""
+    spec = TD3_SPEC
+    b = _random_batch(jax.random.PRNGKey(1))
+    plain = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER)
+    pen = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER | {"action_l2": 2.0})
+    assert float(pen.hyper.action_l2) == 2.0 and float(plain.hyper.action_l2) == 0.0
+    a = spec.actor.apply(plain.actor_params, b.obs)
+    q = jnp.mean(td3.q1(spec, plain.critic_params, b.obs, a))
+    _, m0 = td3.actor_update(spec, plain, b)
+    s1, m1 = td3.actor_update(spec, pen, b)
+    assert float(m0["actor_loss"]) == pytest.approx(-float(q), rel=1e-5)
+    assert float(m1["actor_loss"]) == pytest.approx(-float(q) + 2.0 * float(jnp.mean(a ** 2)), rel=1e-5)
+    # a large penalty alone (the Q term scaled away by a zero critic) shrinks |mu(s)|
+    zero_q = pen.replace(critic_params=jax.tree.map(jnp.zeros_like, pen.critic_params),
+                         hyper=pen.hyper.replace(action_l2=jnp.float32(100.0)))
+    s2, _ = td3.actor_update(spec, zero_q, b)
+    assert float(jnp.mean(spec.actor.apply(s2.actor_params, b.obs) ** 2)) < float(jnp.mean(a ** 2))
+    assert td3.from_config(TD3Config(action_l2=0.5), 2, 1).defaults.action_l2 == 0.5
+
+
 def _td3_buffer(key, n=64):
     k1, k2, k3 = jax.random.split(key, 3)
     ex = td3.Transition(jnp.zeros(2), jnp.zeros(1), jnp.zeros(()), jnp.zeros(2), jnp.zeros((), bool))

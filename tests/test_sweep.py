@@ -10,6 +10,7 @@ import yaml
 from asp_jax import config as C
 from asp_jax import sweep, train
 from asp_jax.cli import main
+from asp_jax.errors import UserError
 from tests._tiny import TINY_ASP
 
 # expl_noise is searched (traced space), so the shared base's value is overwritten in every trial
@@ -143,3 +144,18 @@ def test_space_file_errors_are_one_line(tmp_path, capsys, text, msg):
     assert main(["sweep", str(cfg_path), "--space", str(space), "--grid", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
     assert msg in err and len(err.splitlines()) == 1
+
+
+def test_a_list_of_trials_runs_each_as_written(tmp_path):
+    space = tmp_path / "trials.yaml"
+    space.write_text("- {}\n- {td3.batch_size: 8}\n- {td3.gamma: 0.9, td3.batch_size: 8}\n")
+    base = C.from_dict(C.apply_overrides(TINY, {"curriculum.name": "her", "train.episodes": 8, "train.seeds": 1}))
+    s = sweep.run(base, tmp_path / "sw", trials=1, space_name=str(space), progress=False)
+    got = [(r["td3.batch_size"], r["td3.gamma"]) for r in s["results"]]
+    assert got == [(16, 0.99), (8, 0.99), (8, 0.9)] and s["complete"] and s["trials_done"] == 3
+    for r in s["results"]:
+        cfg = C.load(tmp_path / "sw" / f"group_{r['group']}" / "config.yaml")
+        assert (cfg.td3.batch_size, cfg.td3.gamma) == (r["td3.batch_size"], r["td3.gamma"])
+    space.write_text("- {td3.batchsize: 8}\n")
+    with pytest.raises(UserError, match="not a config field"):
+        sweep.run(base, tmp_path / "sw2", trials=1, space_name=str(space), progress=False)

@@ -20,7 +20,8 @@ through ``next_obs``. Target: y = r + gamma (1 - terminal) min_i Q_targ_i(s', a'
 a' = clip(mu_targ(s') + clip(eps, -c, c), -1, 1), eps ~ N(0, target_noise) (``uniform_target_noise``:
 eps ~ U[0, target_noise], the thesis's bug, §5.3.3). The critic loss is the sum of the critics' MSEs;
 every ``policy_delay``-th critic update (counted from 1, as SB3) also updates the actor on
--Q_1(s, mu(s)) and Polyak-averages all targets with ``tau``. ``algo: ddpg``: one critic, no target
+-Q_1(s, mu(s)) (+ ``action_l2`` mean(mu(s)^2), HER's action penalty, Andrychowicz et al. 2017, App. A:
+it keeps the tanh policy off its bounds; 0 = off, the thesis) and Polyak-averages all targets with ``tau``. ``algo: ddpg``: one critic, no target
 smoothing, delay 1 (Table 5.2). Adam (PyTorch defaults, eps 1e-8); optional global grad-norm clipping
 (``max_grad_norm``, 0 = off; Table 5.2's DDPG uses 1.0).
 """
@@ -62,6 +63,7 @@ class TD3Hyper:
     target_noise: Any = 0.2
     target_noise_clip: Any = 0.5
     max_grad_norm: Any = 0.0
+    action_l2: Any = 0.0
 
 
 @dataclass(frozen=True)
@@ -107,7 +109,7 @@ def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
     defaults = TD3Hyper(
         actor_lr=cfg.actor_lr, critic_lr=cfg.critic_lr, gamma=cfg.gamma, tau=cfg.tau,
         expl_noise=cfg.expl_noise, target_noise=cfg.target_noise, target_noise_clip=cfg.target_noise_clip,
-        max_grad_norm=getattr(cfg, "max_grad_norm", 0.0),
+        max_grad_norm=getattr(cfg, "max_grad_norm", 0.0), action_l2=getattr(cfg, "action_l2", 0.0),
     )
     return TD3Spec(
         obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
@@ -191,13 +193,14 @@ def q1(spec: TD3Spec, critic_params: Any, obs: jax.Array, action: jax.Array) -> 
 
 
 def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, dict]:
-    """The delayed half (Algorithm 5 lines 16-19): one Adam step of the actor on -Q_1(s, mu(s)) with the
-    current critics, then Polyak averaging of every target with ``tau``."""
+    """The delayed half (Algorithm 5 lines 16-19): one Adam step of the actor on -Q_1(s, mu(s)) (+ the
+    ``action_l2`` penalty) with the current critics, then Polyak averaging of every target with ``tau``."""
     b = as_transition(batch)
     h = state.hyper
 
     def actor_loss(ap):
-        return -jnp.mean(q1(spec, state.critic_params, b.obs, spec.actor.apply(ap, b.obs)))
+        a = spec.actor.apply(ap, b.obs)
+        return -jnp.mean(q1(spec, state.critic_params, b.obs, a)) + h.action_l2 * jnp.mean(a ** 2)
 
     a_loss, a_grads = jax.value_and_grad(actor_loss)(state.actor_params)
     actor_params, actor_opt, _ = common.apply_adam(
