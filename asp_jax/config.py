@@ -48,7 +48,8 @@ _Loader.add_implicit_resolver(
 )
 
 
-def _yaml_load(text: str):
+def yaml_load(text: str):
+    """YAML text to Python values with YAML 1.2 floats (``1e-4`` is a number)."""
     return yaml.load(text, Loader=_Loader)
 
 
@@ -311,7 +312,7 @@ def from_dict(data: dict | None, source: str = "<dict>") -> Config:
 def parse_value(text: str) -> Any:
     """A ``--set`` value is parsed as YAML: ``3e-4`` is a float, ``true`` a bool, ``asp`` a string."""
     try:
-        return _yaml_load(text)
+        return yaml_load(text)
     except yaml.YAMLError:
         return text
 
@@ -354,7 +355,7 @@ def load(path: str | Path, overrides: list[str] | dict | None = None) -> Config:
     except UnicodeDecodeError as e:
         raise ConfigError(f"{path}: not a text file (byte {e.start} is not UTF-8)") from None
     try:
-        data = _yaml_load(text)
+        data = yaml_load(text)
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         at = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""

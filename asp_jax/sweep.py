@@ -101,7 +101,7 @@ _KINDS = ("choice", "log", "uniform", "int")
 def load_space(path: Path) -> tuple[Param, ...]:
     """A search space from YAML: ``field: {choice: [...]}`` or ``field: {log|uniform|int: [low, high]}``."""
     try:
-        raw = C._yaml_load(read_text(path, "search space"))
+        raw = C.yaml_load(read_text(path, "search space"))
     except Exception as e:  # noqa: BLE001  (yaml errors and unreadable files: one line)
         raise UserError(f"{path}: cannot read the search space: {str(e).splitlines()[0]}") from None
     if not isinstance(raw, dict) or not raw:
@@ -134,7 +134,7 @@ def load_trial_list(path: Path) -> list[dict] | None:
     """A space file that is a YAML list of mappings (``- {td3.hidden: 128}``) names its trials explicitly
     (e.g. one factor at a time against a baseline); None for a space of ranges."""
     try:
-        raw = C._yaml_load(read_text(path, "search space"))
+        raw = C.yaml_load(read_text(path, "search space"))
     except Exception:  # noqa: BLE001  (load_space reports it)
         return None
     if not isinstance(raw, list):

@@ -21,9 +21,9 @@ a' = clip(mu_targ(s') + clip(eps, -c, c), -1, 1), eps ~ N(0, target_noise) (``un
 eps ~ U[0, target_noise], the thesis's bug, §5.3.3). The critic loss is the sum of the critics' MSEs;
 every ``policy_delay``-th critic update (counted from 1, as SB3) also updates the actor on
 -Q_1(s, mu(s)) (+ ``action_l2`` mean(mu(s)^2), HER's action penalty, Andrychowicz et al. 2017, App. A:
-it keeps the tanh policy off its bounds; 0 = off, the thesis) and Polyak-averages all targets with ``tau``. ``algo: ddpg``: one critic, no target
-smoothing, delay 1 (Table 5.2). Adam (PyTorch defaults, eps 1e-8); optional global grad-norm clipping
-(``max_grad_norm``, 0 = off; Table 5.2's DDPG uses 1.0).
+it keeps the tanh policy off its bounds; 0 = off, the thesis) and Polyak-averages all targets with
+``tau``. ``algo: ddpg``: one critic, no target smoothing, delay 1 (Table 5.2). Adam (PyTorch defaults,
+eps 1e-8); optional global grad-norm clipping (``max_grad_norm``, 0 = off; Table 5.2's DDPG uses 1.0).
 """
 
 from __future__ import annotations
