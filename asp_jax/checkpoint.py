@@ -38,9 +38,11 @@ def latest_step(run_dir: Path) -> int | None:
 
 
 def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: int | None = None,
-            ignore: tuple[str, ...] = ()):
+            ignore: tuple[str, ...] = (), normalize=None):
     """Restores (state, meta) of ``step`` (default: latest) into the structure of ``like``. ``ignore``
-    names dotted config fields (e.g. ``train.episodes``) that may differ from ``expect_config``."""
+    names dotted config fields (e.g. ``train.episodes``) that may differ from ``expect_config``;
+    ``normalize(saved_config_dict)`` completes a saved config before the comparison (e.g. with the
+    defaults of fields added after it was written)."""
     run_dir = Path(run_dir)
     step = latest_step(run_dir) if step is None else step
     if step is None:
@@ -49,7 +51,10 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
     with _manager(run_dir, create=False) as mngr:
         meta = mngr.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
         if expect_config is not None:
-            saved, want = _without(meta.get("config") or {}, ignore), _without(expect_config, ignore)
+            saved = meta.get("config") or {}
+            if normalize is not None:
+                saved = normalize(saved)
+            saved, want = _without(saved, ignore), _without(expect_config, ignore)
             if saved != want:
                 raise CheckpointMismatch(
                     f"{run_dir}: checkpoint {step} was written with a different config "

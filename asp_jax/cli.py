@@ -25,6 +25,12 @@ def _load_config(args):
     overrides = list(args.overrides)
     if getattr(args, "seeds", None) is not None:
         overrides.append(f"train.seeds={args.seeds}")
+    if getattr(args, "seed_ids", None) is not None:
+        try:
+            ids = [int(x) for x in args.seed_ids.split(",") if x.strip()]
+        except ValueError:
+            raise UserError(f"--seed-ids {args.seed_ids!r}: expected seed indices like 0,1 or 3,4") from None
+        overrides.append(f"train.seed_ids=[{', '.join(map(str, ids))}]")
     return C.load(args.config, overrides)
 
 
@@ -81,14 +87,14 @@ def _saved_seeds(run_dir: Path) -> int:
     from asp_jax import rundir
 
     try:
-        return rundir.read_config(run_dir).train.seeds
+        return rundir.num_seeds(rundir.read_config(run_dir))
     except UserError:
         return 1  # resume() reports the problem
 
 
 def cmd_train(args) -> int:
     if args.resume is not None:
-        if args.config is not None or args.overrides or args.seeds is not None:
+        if args.config is not None or args.overrides or args.seeds is not None or args.seed_ids is not None:
             raise UserError("--resume DIR continues a run with its saved config; give no CONFIG, --set or --seeds "
                             "(--episodes M extends it)")
         if args.episodes is not None and args.episodes < 1:
@@ -98,7 +104,9 @@ def cmd_train(args) -> int:
     elif args.episodes is not None:
         raise UserError("--episodes extends a run given with --resume DIR; for a new run use --set train.episodes=M")
     cfg = None if args.resume is not None else _load_config(args)  # validate before starting anything
-    seeds = cfg.train.seeds if cfg is not None else _saved_seeds(args.resume)
+    from asp_jax import rundir
+
+    seeds = rundir.num_seeds(cfg) if cfg is not None else _saved_seeds(args.resume)
     _start_devices(args, seeds)
     from asp_jax import tensorboard, train
 
@@ -165,7 +173,7 @@ def cmd_envs(args) -> int:
 def cmd_eval(args) -> int:
     from asp_jax import eval_cmd
 
-    eval_cmd.main(args.run_dir, episodes=args.goals, out_json=args.json)
+    eval_cmd.main(args.run_dirs, episodes=args.goals, out_json=args.json)
     return 0
 
 
@@ -215,6 +223,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a config field, e.g. --set td3.actor_lr=3e-4 (repeatable)")
     p.add_argument("--seeds", type=int, help="number of seeds (overrides train.seeds)")
+    p.add_argument("--seed-ids", metavar="I,J", help="train only these seed indices of the config (train.seed_ids), "
+                                                      "e.g. --seed-ids 3,4 for the last two of 5; plot combines "
+                                                      "the run directories")
     p.add_argument("--out", type=Path, help="run directory (default runs/<name>-<timestamp>)")
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run in DIR from its last checkpoint")
     p.add_argument("--episodes", type=int, metavar="M",
@@ -271,7 +282,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_envs)
 
     p = sub.add_parser("eval", help="evaluate a trained run's checkpoint and print a table")
-    p.add_argument("run_dir", type=Path)
+    p.add_argument("run_dirs", type=Path, nargs="+", metavar="RUN_DIR",
+                   help="a run directory, or those of one config trained in seed subsets (--seed-ids)")
     p.add_argument("--goals", type=int, default=20, help="goals per setting (default 20)")
     p.add_argument("--json", type=Path, help="also write the table as JSON here")
     p.set_defaults(func=cmd_eval)

@@ -99,6 +99,8 @@ class PPOConfig:
     ent_coef: float = _f(0.0, lo=0.0)
     hidden: int = _f(128, lo=1)
     layers: int = _f(2, lo=1, hi=8)
+    shared_trunk: bool = _f(False, doc="policy and value heads on shared hidden layers (the thesis's Alice, SB3 "
+                                       "1.x's shared MlpPolicy) instead of separate networks")
     max_steps: int = _f(100, lo=1, doc="Alice's time limit (steps)")
     # Single-task PPO (Pendulum, Table 5.1): rollout length per env between updates.
     rollout_steps: int = _f(2048, lo=1)
@@ -146,6 +148,20 @@ class CurriculumConfig:
     her_k: int = _f(4, lo=0, doc="relabelled goals per transition")
     hindsight: bool = _f(False, doc="HER relabelling (her_k, her_strategy) of Bob's minibatches under asp/random too"
                                     " (not in the thesis); 'her' always relabels")
+    her_terminal: str = _f("success", choices=("success", "stored"),
+                           doc="HER: a relabelled transition is terminal where it reaches its new goal (success), "
+                               "or keeps its stored termination as SB3's HerReplayBuffer (stored)")
+    # The thesis-faithful choices of the vectorised loop (issue 18); the first value of each is the
+    # "vectorised" variant the published asp_jax results ran with.
+    alice_updates: str = _f("iteration", choices=("iteration", "episode"),
+                            doc="Alice's PPO updates: one per iteration on its B episodes (vectorised), or one per "
+                                "episode, B in slot order (the thesis: one per episode)")
+    window_per: str = _f("slot", choices=("slot", "seed"),
+                         doc="dynamic windowing: one window per slot moved by that slot's episodes (vectorised), "
+                             "or one per seed moved by every episode's outcome in slot order (eq. 6.2 per episode)")
+    stop_step: str = _f("recorded", choices=("recorded", "dropped"),
+                        doc="Alice's STOP decision: a step of her trajectory carrying her reward (recorded), or "
+                            "not recorded, her reward on her last move (dropped; Algorithm 2)")
 
 
 @dataclass(frozen=True)
@@ -154,6 +170,10 @@ class TrainConfig:
     num_envs: int = _f(20, lo=1, doc="B: parallel episode slots per seed")
     seeds: int = _f(1, lo=1)
     seed: int = _f(0, lo=0, doc="base seed; seed i of a sweep uses seed + i")
+    seed_ids: tuple[int, ...] = _f(
+        (), lo=0, doc="train only these seed indices of the config's train.seeds (values seed + i), e.g. [3, 4] "
+                      "to split a 5-seed run over sittings; each equals the same seed trained with the others; "
+                      "[] = all")
     agent: str = _f("td3", choices=("td3", "ppo"), doc="single-task runs (curriculum none): which learner")
     eval_every: int = _f(100, lo=1, doc="episodes per seed between evaluations")
     eval_goals: int = _f(20, lo=1)
@@ -185,7 +205,8 @@ class Config:
 
 
 def to_dict(cfg: Any) -> dict:
-    return dataclasses.asdict(cfg)
+    """Plain YAML/JSON values: tuple fields (``train.seed_ids``) become lists."""
+    return dataclasses.asdict(cfg, dict_factory=lambda kv: {k: list(v) if isinstance(v, tuple) else v for k, v in kv})
 
 
 def _hints(cls) -> dict:
@@ -227,10 +248,20 @@ def _coerce(value: Any, typ: Any, where: str) -> Any:
         if not isinstance(value, str):
             raise ConfigError(f"{where} = {value!r}: expected a string")
         return value
+    if typing.get_origin(typ) is tuple:  # tuple[int, ...]: a YAML list of integers
+        if isinstance(value, int) and not isinstance(value, bool):
+            value = [value]
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{where} = {value!r}: expected a list of integers, e.g. [0, 2]")
+        return tuple(_coerce(v, int, where) for v in value)
     raise TypeError(f"unsupported config field type {typ}")  # pragma: no cover - schema bug
 
 
 def _check_range(value: Any, f: dataclasses.Field, where: str) -> None:
+    if isinstance(value, tuple):
+        for v in value:
+            _check_range(v, f, where)
+        return
     m = f.metadata
     ok = True
     if m.get("choices") is not None:
@@ -286,10 +317,21 @@ def _cross_checks(cfg: Config, source: str) -> None:
     if e.name == "pointmass" and e.reward != "sparse":
         raise ConfigError(f"{source}: env.reward = {e.reward!r}: the point mass has only the 'sparse' reward")
     steps = cfg.train.num_envs * cfg.ppo.max_steps
+    if c.name == "asp" and c.alice_updates == "episode" and cfg.ppo.max_steps % cfg.ppo.num_minibatches:
+        raise ConfigError(
+            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide ppo.max_steps "
+            f"({cfg.ppo.max_steps}), the padded steps of one episode's update (curriculum.alice_updates: episode)"
+        )
     if c.name == "asp" and steps % cfg.ppo.num_minibatches:
         raise ConfigError(
             f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide train.num_envs x "
             f"ppo.max_steps ({steps}), the padded steps of Alice's update"
+        )
+    ids = cfg.train.seed_ids
+    if ids and (len(set(ids)) != len(ids) or max(ids) >= cfg.train.seeds):
+        raise ConfigError(
+            f"{source}: train.seed_ids = {list(ids)}: must be distinct seed indices below train.seeds "
+            f"({cfg.train.seeds})"
         )
     if cfg.train.eval_every % cfg.train.num_envs:
         raise ConfigError(

@@ -1,4 +1,4 @@
-"""``asp-jax eval RUN_DIR``: Bob's evaluation (thesis §7.1) reproduced from a run's latest checkpoint.
+"""``asp-jax eval RUN_DIR [RUN_DIR ...]``: Bob's evaluation (thesis §7.1) reproduced from a run's latest checkpoint.
 
 A table of success, time to goal, final distance and mean action change (how shaky Bob's motion is,
 §7.3.2) per seed, goal sampler (UR3e: spherical, eq. 4.3, and uniform) and initial state (home,
@@ -12,10 +12,13 @@ import dataclasses
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
+from asp_jax import config as C
 from asp_jax import rundir, train
 from asp_jax.agents import td3
 from asp_jax.envs import make_from_config
+from asp_jax.errors import UserError
 from asp_jax.evaluate import eval_key, evaluate_bob
 from asp_jax.files import atomic_write_json
 
@@ -57,12 +60,41 @@ def evaluate_run(run_dir, goals: int = 20) -> dict:
             "rows": rows, "last_evaluation_reproduced": reproduced}
 
 
-def main(run_dir, episodes: int = 20, out_json=None) -> dict:
+def evaluate_runs(run_dirs, goals: int = 20) -> dict:
+    """``evaluate_run`` of each directory, rows combined: run directories of one config that trained
+    different seed subsets (``train.seed_ids``, issue 18) give one table over all their seeds, with the
+    mean and std over seeds per goal sampler and initial state."""
+
+    run_dirs = list(run_dirs)
+    cfgs = [C.to_dict(rundir.read_config(d)) for d in run_dirs]
+    strip = lambda c: {**c, "train": {k: v for k, v in c["train"].items() if k != "seed_ids"}}
+    if any(strip(c) != strip(cfgs[0]) for c in cfgs[1:]):
+        raise UserError(f"{', '.join(map(str, run_dirs))}: eval combines run directories of one config "
+                        "(differing only in train.seed_ids); evaluate different configs one by one")
+    parts = [evaluate_run(d, goals=goals) for d in run_dirs]
+    seeds = [s for p in parts for s in p["last_evaluation_reproduced"]]
+    if len(set(seeds)) != len(seeds):
+        raise UserError(f"{', '.join(map(str, run_dirs))}: these run directories repeat seeds {sorted(seeds)}")
+    rows = [r for p in parts for r in p["rows"]]
+    summary = []
+    for key in dict.fromkeys((r["goals"], r["init"]) for r in rows):
+        v = np.array([r["success"] for r in rows if (r["goals"], r["init"]) == key])
+        summary.append({"goals": key[0], "init": key[1], "seeds": len(v), "success_mean": float(v.mean()),
+                        "success_std": float(v.std())})
+    return {"run_dirs": [str(d) for d in run_dirs], "episodes": [p["episodes"] for p in parts], "rows": rows,
+            "summary": summary, "last_evaluation_reproduced": {s: v for p in parts
+                                                               for s, v in p["last_evaluation_reproduced"].items()},
+            "parts": [{k: v for k, v in p.items() if k != "rows"} for p in parts]}
+
+
+def main(run_dirs, episodes: int = 20, out_json=None) -> dict:
     from rich.console import Console  # rich: only for the terminal
     from rich.table import Table
 
-    res = evaluate_run(run_dir, goals=episodes)
-    t = Table(title=f"{run_dir}: checkpoint after {res['episodes']} episodes per seed")
+    run_dirs = [run_dirs] if not isinstance(run_dirs, (list, tuple)) else list(run_dirs)
+    res = evaluate_run(run_dirs[0], goals=episodes) if len(run_dirs) == 1 else evaluate_runs(run_dirs, episodes)
+    eps = res["episodes"] if isinstance(res["episodes"], int) else "/".join(map(str, res["episodes"]))
+    t = Table(title=f"{', '.join(map(str, run_dirs))}: checkpoint after {eps} episodes per seed")
     # two-line headers keep the table within an 80-column terminal
     for col in ("seed", "goals", "init", "n", "success", "time to\ngoal", "final\ndistance", "action\nchange"):
         t.add_column(col, justify="right")
@@ -71,6 +103,9 @@ def main(run_dir, episodes: int = 20, out_json=None) -> dict:
                   f"{r['time_to_goal']:.1f}", f"{r['final_distance']:.3f}", f"{r['action_change']:.3f}")
     console = Console()
     console.print(t)
+    for m in res.get("summary", []):
+        console.print(f"{m['goals']} goals from {m['init']}: success {m['success_mean']:.2f} ± {m['success_std']:.2f} "
+                      f"over {m['seeds']} seeds")
     rep = ", ".join(f"seed {s}: {v:.2f}" for s, v in res["last_evaluation_reproduced"].items())
     console.print(f"trainer's last evaluation, reproduced on its goals: {rep}")
     if out_json is not None:

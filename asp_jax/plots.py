@@ -52,6 +52,8 @@ class Run:
     seeds: np.ndarray  # [S] seed ids as written in metrics.csv
     episodes: np.ndarray  # [N] episodes per seed at each evaluation
     table: dict[str, np.ndarray] = field(default_factory=dict)
+    config: dict = field(default_factory=dict)  # config.yaml as saved
+    parts: list[Path] = field(default_factory=list)  # run directories merged into this one (--seed-ids)
 
     @property
     def n_seeds(self) -> int:
@@ -85,12 +87,49 @@ def load_run(path: str | Path, label: str | None = None) -> Run:
     name = str(cfg.get("name") or path.name)
     return Run(path=path, label=label or name, name=name, env=str(env.get("name", "?")),
                dim=env.get("dim"), reward=env.get("reward"), curriculum=str(cur.get("name", "?")),
-               eval_goals=tr.get("eval_goals"), seeds=seeds, episodes=episodes, table=table)
+               eval_goals=tr.get("eval_goals"), seeds=seeds, episodes=episodes, table=table, config=cfg,
+               parts=[path])
+
+
+def _config_key(cfg: dict) -> str:
+    """A config without ``train.seed_ids``: runs of one config trained in seed subsets share it."""
+    tr = {k: v for k, v in (cfg.get("train") or {}).items() if k != "seed_ids"}
+    return repr(sorted({**cfg, "train": tr}.items(), key=lambda kv: kv[0]))
+
+
+def merge_runs(runs: list[Run]) -> Run:
+    """One run from run directories of the same config that trained different seeds (``--seed-ids``):
+    their seeds side by side on the union of their evaluation episodes. Refuses overlapping seeds."""
+    seeds = np.concatenate([r.seeds for r in runs])
+    if len(np.unique(seeds)) != len(seeds):
+        raise ValueError(f"runs {[str(r.path) for r in runs]} of one config repeat seeds {seeds.tolist()}")
+    episodes = np.unique(np.concatenate([r.episodes for r in runs]))
+    table = {}
+    for c in sorted({c for r in runs for c in r.table}):
+        t = np.full((len(seeds), len(episodes)), np.nan)
+        row = 0
+        for r in runs:
+            if c in r.table:
+                t[row:row + r.n_seeds, np.searchsorted(episodes, r.episodes)] = r.table[c]
+            row += r.n_seeds
+        table[c] = t
+    order = np.argsort(seeds)
+    first = runs[0]
+    return Run(path=first.path, label=first.label, name=first.name, env=first.env, dim=first.dim,
+               reward=first.reward, curriculum=first.curriculum, eval_goals=first.eval_goals, seeds=seeds[order],
+               episodes=episodes, table={c: t[order] for c, t in table.items()}, config=first.config,
+               parts=[p for r in runs for p in r.parts])
 
 
 def load_runs(run_dirs: list[Path]) -> list[Run]:
-    """Loads runs with distinct legend labels: the config name, then the folder when names repeat."""
-    runs = [load_run(p) for p in run_dirs]
+    """Loads runs with distinct legend labels: the config name, then the folder when names repeat. Run
+    directories of one config that trained different seed subsets (``train.seed_ids``) become one run."""
+    loaded = [load_run(p) for p in run_dirs]
+    groups: dict[str, list[Run]] = {}
+    for r in loaded:
+        key = _config_key(r.config) if (r.config.get("train") or {}).get("seed_ids") else f"#{id(r)}"
+        groups.setdefault(key, []).append(r)
+    runs = [g[0] if len(g) == 1 else merge_runs(g) for g in groups.values()]
     names = [r.name for r in runs]
     for r in runs:
         if names.count(r.name) > 1:

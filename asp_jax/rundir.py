@@ -111,8 +111,15 @@ def is_sweep_group(run_dir: Path) -> bool:
 
 
 def seed_ids(cfg: C.Config) -> np.ndarray:
-    """[S] int32 seed values of a run: ``train.seed + i``."""
-    return np.arange(cfg.train.seeds, dtype=np.int32) + cfg.train.seed
+    """[S] int32 seed values of a run: ``train.seed + i`` for i in ``train.seed_ids`` (a chosen subset of
+    the config's seeds, issue 18), or every i < ``train.seeds``."""
+    idx = cfg.train.seed_ids or range(cfg.train.seeds)
+    return np.asarray(idx, dtype=np.int32) + cfg.train.seed
+
+
+def num_seeds(cfg: C.Config) -> int:
+    """Seeds this run trains: ``len(train.seed_ids)`` if set, else ``train.seeds``."""
+    return len(cfg.train.seed_ids) or cfg.train.seeds
 
 
 def seed_index(cfg: C.Config, seed: int, run_dir: Path) -> int:
@@ -280,6 +287,15 @@ def save_checkpoint(run_dir: Path, chunk: int, state: Any, cfg: C.Config, wall: 
     checkpoint.save(run_dir, chunk, state, {"chunk": chunk, "config": C.to_dict(cfg), "wall_time": wall})
 
 
+def _with_defaults(saved: dict) -> dict:
+    """A checkpoint's config with the defaults of fields added since (so e.g. ``train.seed_ids``, added
+    later, does not make older runs refuse to resume); a config that no longer loads stays as saved."""
+    try:
+        return C.to_dict(C.from_dict(saved, source="<checkpoint>"))
+    except C.ConfigError:
+        return saved
+
+
 def restore_checkpoint(run_dir: Path, like: Any, cfg: C.Config, any_episodes: bool = True) -> tuple[Any, dict]:
     """(state, meta) of the latest checkpoint in the structure of ``like``; one line if it is missing or
     was written with another config. The episode total does not shape a checkpoint's state, and
@@ -287,6 +303,6 @@ def restore_checkpoint(run_dir: Path, like: Any, cfg: C.Config, any_episodes: bo
     ``any_episodes`` ignores ``train.episodes``."""
     try:
         return checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg),
-                                  ignore=("train.episodes",) if any_episodes else ())
+                                  ignore=("train.episodes",) if any_episodes else (), normalize=_with_defaults)
     except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
         raise RunError(str(e)) from None

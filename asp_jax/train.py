@@ -78,7 +78,8 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
     out_dir = Path(out_dir or default_run_dir(cfg))
     prog, mesh = build_sharded(cfg, devices, split_episodes, traced_train_freq)
     # before the run directory exists: a buffer that cannot fit leaves nothing behind
-    replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=cfg.train.seeds // jax.process_count())
+    replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env),
+                       seeds=rundir.num_seeds(cfg) // jax.process_count())
     rundir.create(out_dir, cfg, versions(), write=is_main_process())
     if seeds is not None:
         if len(seeds) != cfg.train.seeds:
@@ -149,7 +150,7 @@ def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = Fal
     so it is off by default."""
     _runtime.configure_cache()
     prog = dataclasses.replace(Program.build(cfg), traced_train_freq=traced_train_freq)
-    mesh = sharding.train_mesh(cfg.train.seeds, cfg.train.num_envs, devices, split_episodes=split_episodes)
+    mesh = sharding.train_mesh(rundir.num_seeds(cfg), cfg.train.num_envs, devices, split_episodes=split_episodes)
     if mesh.shape["batch"] > 1:
         prog = dataclasses.replace(prog, batch_sharding=NamedSharding(mesh, P("batch")))
     return prog, mesh
@@ -267,7 +268,7 @@ def _summary(cfg, out_dir, rows, compile_s, run_s, env_steps_run) -> dict:
     last_ep = max((r["episode"] for r in rows), default=0)
     final = [r["eval_success"] for r in rows if r["episode"] == last_ep]
     return {
-        "name": cfg.name, "run_dir": str(out_dir), "seeds": cfg.train.seeds, "episodes": last_ep,
+        "name": cfg.name, "run_dir": str(out_dir), "seeds": rundir.num_seeds(cfg), "episodes": last_ep,
         "env_steps": int(np.mean([r["env_steps"] for r in rows if r["episode"] == last_ep])) if final else 0,
         "final_eval_success_mean": float(np.mean(final)) if final else math.nan,
         "final_eval_success_std": float(np.std(final)) if final else math.nan,

@@ -130,3 +130,68 @@ def test_her_relabel_rewards_equal_compute_reward(strategy):
     # unrelabelled samples keep the unreachable goal and reward 0
     np.testing.assert_allclose(g[~rel], 9.0)
     assert float(np.asarray(batch["reward"])[~rel].max()) == 0.0
+
+
+# -- the thesis-faithful choices of the vectorised loop (issue 18) ------------------------------------
+
+
+def test_seed_window_moves_once_per_episode_in_slot_order():
+    # 5 -> +1 (success) -> -1 (fail) -> skipped (random goal) -> +1: 6; capped at 6 and floored at 1
+    success, use = jnp.array([True, False, False, True]), jnp.array([True, True, False, True])
+    w = asp.update_seed_window(jnp.int32(5), success, use, max_window=100)
+    assert int(w) == 6
+    assert int(asp.update_seed_window(jnp.int32(5), jnp.ones(4, bool), jnp.ones(4, bool), max_window=6)) == 6
+    assert int(asp.update_seed_window(jnp.int32(2), jnp.zeros(4, bool), jnp.ones(4, bool), max_window=6)) == 1
+
+
+def test_ppo_update_per_episode_equals_updates_one_slot_at_a_time():
+    from asp_jax.agents import ppo
+
+    spec = ppo.PPOSpec(obs_dim=3, action_dim=2, hidden=8, epochs=2)
+    alice = ppo.init(spec, jax.random.PRNGKey(0))
+    k = jax.random.split(jax.random.PRNGKey(1), 4)
+    B, T = 3, 4
+    mask = jnp.array([[1, 1, 1, 0], [1, 1, 0, 0], [1, 1, 1, 1]], bool)
+    batch = ppo.Rollout(
+        obs=jax.random.normal(k[0], (B, T, 3)), action=jax.random.normal(k[1], (B, T, 2)),
+        log_prob=jnp.full((B, T), -2.0), value=jnp.zeros((B, T)), reward=jnp.where(mask, 0.1, 0.0),
+        terminal=jnp.zeros((B, T), bool), mask=mask, bootstrap_value=jnp.zeros((B, T)),
+    )
+    use = jnp.array([True, False, True])
+    got, m = asp.update_per_episode(spec, alice, batch, use, k[2])
+    # by hand: slot 0, then slot 2 (slot 1 is a random goal's), each with its key of the split
+    keys = jax.random.split(k[2], B)
+    want = alice
+    for b in (0, 2):
+        want, _ = ppo.update(spec, want, jax.tree.map(lambda v, b=b: v[b:b + 1], batch), keys[b])
+    for x, y in zip(jax.tree.leaves(got), jax.tree.leaves(want)):
+        np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6)
+    one, _ = ppo.update(spec, alice, batch, k[2])  # the vectorised update differs
+    assert not np.allclose(jax.tree.leaves(one.params)[0], jax.tree.leaves(got.params)[0])
+    assert np.isfinite(float(m["pg_loss"]))
+
+
+def test_her_terminal_stored_keeps_the_stored_done():
+    env = envs.make("pointmass", dim=1)
+    tr = {"achieved_next": jnp.array([[0.3], [0.9]]), "goal": jnp.array([[0.0], [0.0]]),
+          "terminal": jnp.array([False, True]), "reward": jnp.zeros(2)}
+    goal = jnp.array([[0.3], [0.0]])  # row 0 reaches its new goal
+    ok = her.relabel_batch(env, tr, goal, "success")
+    kept = her.relabel_batch(env, tr, goal, "stored")
+    assert ok["terminal"].tolist() == [True, False] and kept["terminal"].tolist() == [False, True]
+    np.testing.assert_array_equal(ok["reward"], kept["reward"])  # the reward is recomputed either way
+    assert float(kept["reward"][0]) == 1.0
+
+
+def test_shared_trunk_alice_has_one_trunk_and_both_heads_train_it():
+    from asp_jax.agents import ppo
+
+    spec = ppo.PPOSpec(obs_dim=3, action_dim=2, hidden=8, shared_trunk=True)
+    params = ppo.init(spec, jax.random.PRNGKey(0)).params["params"]
+    assert sorted(params) == ["log_std", "pi_head", "trunk_0", "trunk_1", "vf_head"]
+    obs = jnp.ones((1, 3))
+    g_pi = jax.grad(lambda p: spec.net.apply(p, obs)[0].sum())({"params": params})["params"]
+    g_vf = jax.grad(lambda p: spec.net.apply(p, obs)[2].sum())({"params": params})["params"]
+    assert float(jnp.abs(g_pi["trunk_0"]["kernel"]).sum()) > 0 and float(jnp.abs(g_vf["trunk_0"]["kernel"]).sum()) > 0
+    sep = ppo.init(ppo.PPOSpec(obs_dim=3, action_dim=2, hidden=8), jax.random.PRNGKey(0)).params["params"]
+    assert sorted(sep) == ["log_std", "pi", "vf"]

@@ -35,6 +35,13 @@ VARIANTS = {
                                     "ppo.num_minibatches": 2},
     "asp_time_bounded_steps": {"curriculum.name": "asp", "curriculum.alice_reward": "time_bounded",
                                "td3.train_freq": 1, "td3.train_freq_unit": "step", "env.dim": 2},
+    # the thesis-faithful choices together (issue 18)
+    "asp_faithful_window_bc_randgoal": {
+        "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.dynamic_window": True,
+        "curriculum.behaviour_cloning": True, "curriculum.random_goal_every": 3, "curriculum.hindsight": True,
+        "curriculum.alice_updates": "episode", "curriculum.window_per": "seed", "curriculum.stop_step": "dropped",
+        "curriculum.her_terminal": "stored", "ppo.shared_trunk": True, "ppo.num_minibatches": 2,
+    },
 }
 
 
@@ -54,9 +61,10 @@ def test_every_curriculum_variant_runs(tmp_path, name):
     assert list(cur["episode"]) == list(range(8, 16))
     if cfg.curriculum.name == "asp":
         assert all(float(r["alice_ep_len"]) >= 0 for r in rows)
-        if cfg.curriculum.random_goal_every == 2:
-            # episodes 9..16 (1-based): the even ones get random goals
-            np.testing.assert_array_equal(cur["from_alice"][0], [True, False] * 4)
+        if cfg.curriculum.random_goal_every:
+            # episodes 9..16 (1-based): every k-th gets a random goal (k = 2: the even ones)
+            k = cfg.curriculum.random_goal_every
+            np.testing.assert_array_equal(cur["from_alice"][0], [(e + 1) % k != 0 for e in range(8, 16)])
         else:
             assert cur["from_alice"].all()
         if cfg.curriculum.dynamic_window:
@@ -190,3 +198,49 @@ def test_existing_run_dir_is_not_overwritten(tmp_path):
     train.run(cfg, tmp_path / "r", progress=False, plots=False)
     with pytest.raises(train.RunError, match="already holds a run"):
         train.run(cfg, tmp_path / "r", progress=False, plots=False)
+
+
+def test_seed_ids_train_a_subset_equal_to_the_seeds_trained_together_and_plots_combine_them(tmp_path):
+    """Issue 18: a 3-seed config split into --seed-ids 0,2 and 1 gives each seed's metrics as the 3-seed run
+    (to float tolerance: other programs), and plots read the two directories as one 3-seed run."""
+    from asp_jax import plots, rundir
+
+    cfg = tiny(**VARIANTS["her"], **{"train.seeds": 3, "train.seed": 7})
+    train.run(cfg, tmp_path / "all", progress=False, plots=False)
+    for name, ids in (("a", [0, 2]), ("b", [1])):
+        s = train.run(cfg.replace(**{"train.seed_ids": ids}), tmp_path / name, progress=False, plots=False)
+        assert s["seeds"] == len(ids)
+        assert rundir.read_config(tmp_path / name).train.seed_ids == tuple(ids)
+    full = rundir.read_rows(tmp_path / "all")
+    parts = rundir.read_rows(tmp_path / "a") + rundir.read_rows(tmp_path / "b")
+    assert sorted({r["seed"] for r in rundir.read_rows(tmp_path / "a")}) == [7, 9]
+    key = lambda r: (r["seed"], r["episode"])
+    full, parts = sorted(full, key=key), sorted(parts, key=key)
+    assert [key(r) for r in full] == [key(r) for r in parts]
+    for col in ("env_steps", "eval_success", "td3_critic_loss", "td3_q", "bob_ep_len"):
+        np.testing.assert_allclose([r[col] for r in parts], [r[col] for r in full], rtol=2e-3, atol=1e-4,
+                                   err_msg=col)
+    (merged,) = plots.load_runs([tmp_path / "a", tmp_path / "b"])
+    (whole,) = plots.load_runs([tmp_path / "all"])
+    assert merged.seeds.tolist() == [7, 8, 9] and merged.parts == [tmp_path / "a", tmp_path / "b"]
+    np.testing.assert_allclose(merged.table["eval_success"], whole.table["eval_success"], atol=1e-4)
+    with pytest.raises(ValueError, match="repeat seeds"):
+        plots.load_runs([tmp_path / "a", tmp_path / "a"])
+    # asp-jax eval DIR_A DIR_B: one table over the three seeds, each part as evaluated alone
+    from asp_jax import eval_cmd
+    from asp_jax.errors import UserError
+
+    both = eval_cmd.evaluate_runs([tmp_path / "a", tmp_path / "b"], goals=2)
+    alone = eval_cmd.evaluate_run(tmp_path / "b", goals=2)
+    assert sorted(both["last_evaluation_reproduced"]) == [7, 8, 9]
+    np.testing.assert_equal([r for r in both["rows"] if r["seed"] == 8], alone["rows"])  # NaN: no success
+    assert {m["seeds"] for m in both["summary"]} == {3}
+    with pytest.raises(UserError, match="repeat seeds"):
+        eval_cmd.evaluate_runs([tmp_path / "a", tmp_path / "a"], goals=2)
+    (tmp_path / "c").mkdir()
+    text = (tmp_path / "b" / "config.yaml").read_text()
+    (tmp_path / "c" / "config.yaml").write_text(text.replace("actor_lr: 0.0001", "actor_lr: 0.0002"))
+    with pytest.raises(UserError, match="one config"):
+        eval_cmd.evaluate_runs([tmp_path / "a", tmp_path / "c"], goals=2)
+    with pytest.raises(C.ConfigError, match="distinct seed indices below train.seeds"):
+        cfg.replace(**{"train.seed_ids": [3]})

@@ -96,15 +96,26 @@ class Critic(nn.Module):
 
 
 class ActorCritic(nn.Module):
+    """PPO's Gaussian policy and value: separate MLPs, or (``shared``) one trunk of ``layers`` hidden layers
+    with a policy head and a value head (the thesis's Alice, SB3 1.x's shared ``MlpPolicy``)."""
+
     hidden: int
     layers: int
     action_dim: int
     scheme: str = "orthogonal"
+    shared: bool = False
 
     @nn.compact
     def __call__(self, obs: jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
-        mean = MLP(self.hidden, self.layers, self.action_dim, self.scheme, out_gain=0.01, name="pi")(obs)
-        value = MLP(self.hidden, self.layers, 1, self.scheme, out_gain=1.0, name="vf")(obs)[..., 0]
+        if self.shared:
+            x = obs
+            for i in range(self.layers):
+                x = nn.relu(Dense(self.hidden, self.scheme, math.sqrt(2.0), name=f"trunk_{i}")(x))
+            mean = Dense(self.action_dim, self.scheme, 0.01, name="pi_head")(x)
+            value = Dense(1, self.scheme, 1.0, name="vf_head")(x)[..., 0]
+        else:
+            mean = MLP(self.hidden, self.layers, self.action_dim, self.scheme, out_gain=0.01, name="pi")(obs)
+            value = MLP(self.hidden, self.layers, 1, self.scheme, out_gain=1.0, name="vf")(obs)[..., 0]
         log_std = self.param("log_std", nn.initializers.zeros, (self.action_dim,))
         return mean, log_std, value
 

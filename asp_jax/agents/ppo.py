@@ -63,11 +63,12 @@ class PPOSpec:
     epochs: int = 10
     num_minibatches: int = 1
     normalize_advantages: bool = True
+    shared_trunk: bool = False
     defaults: PPOHyper = field(default_factory=PPOHyper)
 
     @property
     def net(self) -> ActorCritic:
-        return ActorCritic(self.hidden, self.layers, self.action_dim)
+        return ActorCritic(self.hidden, self.layers, self.action_dim, shared=self.shared_trunk)
 
 
 @struct.dataclass
@@ -103,7 +104,8 @@ def from_config(cfg, obs_dim: int, action_dim: int) -> PPOSpec:
     return PPOSpec(
         obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
         epochs=cfg.epochs, num_minibatches=cfg.num_minibatches,
-        normalize_advantages=cfg.normalize_advantages, defaults=defaults,
+        normalize_advantages=cfg.normalize_advantages, shared_trunk=getattr(cfg, "shared_trunk", False),
+        defaults=defaults,
     )
 
 

@@ -15,8 +15,15 @@ As a teacher (``asp_jax.curricula``; the interface is described in ``random_goal
 Algorithm 2 for every slot, with Alice ``iteration mod num_alices`` playing all B slots and a random
 target-space goal every ``random_goal_every``-th episode (§7.3.4; that slot's trajectory is left out of
 Alice's update and of BC); ``learn`` is Algorithm 1's end: Alice's reward (§6.3), her PPO update on
-``(0, ..., 0, r_A)``, dynamic windowing (eq. 6.2, one window per slot) and behavioural cloning
-(§6.4.2). Bob's minibatches are those of random goals (HER-relabelled with ``curriculum.hindsight``).
+``(0, ..., 0, r_A)``, dynamic windowing (eq. 6.2) and behavioural cloning (§6.4.2).
+
+Vectorised vs thesis-faithful (issue 18; ``curriculum.alice_updates``, ``window_per``, ``stop_step``): by
+default Alice takes one PPO update per iteration on its B episodes, each slot keeps its own window moved
+by +-1 per iteration, and the STOP decision is a recorded step. The faithful choices: one update per
+episode, B in slot order (``update_per_episode``; the episodes themselves are still played in parallel
+by the policy at the iteration's start); one window per seed moved by every episode's outcome in slot
+order (``update_seed_window``); STOP not recorded, her reward on her last move (Algorithm 2). Bob's
+minibatches are those of random goals (HER-relabelled with ``curriculum.hindsight``).
 """
 
 from __future__ import annotations
@@ -120,6 +127,31 @@ def update_window(window: jax.Array, bob_success: jax.Array, max_window: int) ->
     return jnp.where(bob_success, jnp.minimum(window + 1, max_window), jnp.maximum(window - 1, 1))
 
 
+def update_seed_window(window: jax.Array, bob_success: jax.Array, use: jax.Array, max_window: int) -> jax.Array:
+    """Eq. 6.2 per episode for one window per seed: the slots' outcomes ``bob_success`` [B] applied in slot
+    order (those with ``use``), as the thesis's one-episode-at-a-time loop moves its window."""
+    def step(w, x):
+        success, u = x
+        return jnp.where(u, update_window(w, success, max_window), w), None
+
+    w, _ = jax.lax.scan(step, window, (bob_success, use))
+    return w
+
+
+def update_per_episode(spec, alice, batch, use: jax.Array, key: jax.Array):
+    """The thesis's one PPO update per episode: ``ppo.update`` on each slot's trajectory ([1, T]) in slot
+    order, skipping slots without ``use`` (a random goal's). Metrics: means over the updates made."""
+    def step(a, x):
+        one, u, k = x
+        new, m = ppo.update(spec, a, jax.tree.map(lambda v: v[None], one), k)
+        a = jax.tree.map(lambda n, o: jnp.where(u, n, o), new, a)
+        return a, jax.tree.map(lambda v: jnp.where(u, v, 0.0), m)
+
+    alice, ms = jax.lax.scan(step, alice, (batch, use, jax.random.split(key, use.shape[0])))
+    n = jnp.maximum(jnp.sum(use), 1)
+    return alice, jax.tree.map(lambda v: jnp.sum(v) / n, ms)
+
+
 def relabel_for_bc(env, traj: AliceTrajectory, goal: jax.Array) -> dict:
     """Alice's executed moves relabelled with her goal ``g`` (behavioural cloning, Algorithm 1), as Bob's
     transitions with the env's reward. The relabelled episode ends at its first success, as Bob's would.
@@ -180,16 +212,24 @@ def learn(prog, st, record, from_alice, bob, buffer, key):
     cur = cfg.curriculum
     alice_id, alice, traj_a, t_a, goals = record
     r_a = alice_reward(cur.alice_reward, t_a, bob.length, bob.success)
-    mask_a = traj_a.mask & from_alice[:, None]
+    # Algorithm 2 stops before recording the STOP decision (stop_step: dropped): her reward on her last move
+    steps = traj_a.moved if cur.stop_step == "dropped" else traj_a.mask
+    mask_a = steps & from_alice[:, None]
     rewards, terminal = last_step_rewards(mask_a, r_a)
     batch = ppo.Rollout(
         obs=traj_a.obs, action=traj_a.action, log_prob=traj_a.log_prob, value=traj_a.value,
         reward=rewards, terminal=terminal, mask=mask_a, bootstrap_value=jnp.zeros(mask_a.shape, jnp.float32),
     )
-    new_alice, m_ppo = ppo.update(prog.alice_spec, alice, batch, key)
+    if cur.alice_updates == "episode":
+        new_alice, m_ppo = update_per_episode(prog.alice_spec, alice, batch, from_alice, key)
+    else:
+        new_alice, m_ppo = ppo.update(prog.alice_spec, alice, batch, key)
     alices = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), st.alice, new_alice)
     window = st.window
-    if cur.dynamic_window:
+    if cur.dynamic_window and cur.window_per == "seed":  # every slot shares the seed's window
+        w = update_seed_window(st.window[0], bob.success, from_alice, cfg.ppo.max_steps)
+        window = jnp.full_like(st.window, w)
+    elif cur.dynamic_window:
         window = jnp.where(from_alice, update_window(st.window, bob.success, cfg.ppo.max_steps), st.window)
     metrics = {}
     if cur.behaviour_cloning:

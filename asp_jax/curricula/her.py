@@ -40,8 +40,11 @@ def relabel_offsets(key: jax.Array, ep_t: jax.Array, ep_len: jax.Array, strategy
     raise ValueError(f"unknown HER strategy {strategy!r}")
 
 
-def sample(env, buffer, key: jax.Array, n: int, k: int, strategy: str = "future") -> dict:
-    """A minibatch of ``n`` Bob transitions with HER relabelling; the dict layout of Bob's replay."""
+def sample(env, buffer, key: jax.Array, n: int, k: int, strategy: str = "future",
+           terminal: str = "success") -> dict:
+    """A minibatch of ``n`` Bob transitions with HER relabelling; the dict layout of Bob's replay.
+    ``terminal``: ``success`` ends a relabelled transition where it reaches its new goal; ``stored`` keeps
+    the stored termination (SB3's ``HerReplayBuffer`` recomputes the reward only)."""
     k_idx, k_relabel, k_off = jax.random.split(key, 3)
     idx = replay.sample_indices(buffer, k_idx, n)
     tr = replay.gather(buffer, idx)
@@ -49,21 +52,20 @@ def sample(env, buffer, key: jax.Array, n: int, k: int, strategy: str = "future"
     new_goal = replay.gather(buffer, future)["achieved_next"]
     relabel = jax.random.uniform(k_relabel, (n,)) < k / (k + 1.0)
     goal = jnp.where(relabel[:, None], new_goal, tr["goal"])
-    return relabel_batch(env, tr, goal) | {"relabelled": relabel}
+    return relabel_batch(env, tr, goal, terminal) | {"relabelled": relabel}
 
 
-def relabel_batch(env, tr: dict, goal: jax.Array) -> dict:
-    """``tr`` with ``goal`` and the env's reward and termination for it."""
-    return tr | {
-        "goal": goal,
-        "reward": env.compute_reward(tr["achieved_next"], goal),
-        "terminal": env.is_success(tr["achieved_next"], goal),
-    }
+def relabel_batch(env, tr: dict, goal: jax.Array, terminal: str = "success") -> dict:
+    """``tr`` with ``goal`` and the env's reward for it; termination recomputed (``success``) or as stored."""
+    if terminal not in ("success", "stored"):
+        raise ValueError(f"unknown HER terminal handling {terminal!r}")
+    done = env.is_success(tr["achieved_next"], goal) if terminal == "success" else tr["terminal"]
+    return tr | {"goal": goal, "reward": env.compute_reward(tr["achieved_next"], goal), "terminal": done}
 
 
 def minibatch(prog, buffer, key: jax.Array) -> dict:
     """Bob's minibatch of one update, relabelled with ``curriculum.her_k`` and ``her_strategy``."""
     cur, n = prog.cfg.curriculum, prog.bob_spec.batch_size
     if cur.her_k > 0:
-        return sample(prog.env, buffer, key, n, cur.her_k, cur.her_strategy)
+        return sample(prog.env, buffer, key, n, cur.her_k, cur.her_strategy, cur.her_terminal)
     return replay.sample(buffer, key, n)
