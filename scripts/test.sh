@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The test suite (about 10 minutes on 2 CPU cores). Extra arguments go to pytest.
+# The test suite (about 13 minutes on 2 CPU cores). Extra arguments go to pytest.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x .venv/bin/python ] && . .venv/bin/activate
