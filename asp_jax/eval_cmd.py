@@ -67,8 +67,7 @@ def evaluate_runs(run_dirs, goals: int = 20) -> dict:
 
     run_dirs = list(run_dirs)
     cfgs = [C.to_dict(rundir.read_config(d)) for d in run_dirs]
-    strip = lambda c: {**c, "train": {k: v for k, v in c["train"].items() if k != "seed_ids"}}
-    if any(strip(c) != strip(cfgs[0]) for c in cfgs[1:]):
+    if any(rundir.without_seed_ids(c) != rundir.without_seed_ids(cfgs[0]) for c in cfgs[1:]):
         raise UserError(f"{', '.join(map(str, run_dirs))}: eval combines run directories of one config "
                         "(differing only in train.seed_ids); evaluate different configs one by one")
     parts = [evaluate_run(d, goals=goals) for d in run_dirs]

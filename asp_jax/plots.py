@@ -30,7 +30,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
-from asp_jax.rundir import read_config_dict, read_curriculum, read_metrics_table
+from asp_jax.rundir import read_config_dict, read_curriculum, read_metrics_table, without_seed_ids
 
 SMOOTH = 5  # evaluations in the moving average (thesis)
 REACHED, MISSED = "#1a9641", "#d7191c"
@@ -91,12 +91,6 @@ def load_run(path: str | Path, label: str | None = None) -> Run:
                parts=[path])
 
 
-def _config_key(cfg: dict) -> str:
-    """A config without ``train.seed_ids``: runs of one config trained in seed subsets share it."""
-    tr = {k: v for k, v in (cfg.get("train") or {}).items() if k != "seed_ids"}
-    return repr(sorted({**cfg, "train": tr}.items(), key=lambda kv: kv[0]))
-
-
 def merge_runs(runs: list[Run]) -> Run:
     """One run from run directories of the same config that trained different seeds (``--seed-ids``):
     their seeds side by side on the union of their evaluation episodes. Refuses overlapping seeds."""
@@ -127,7 +121,8 @@ def load_runs(run_dirs: list[Path]) -> list[Run]:
     loaded = [load_run(p) for p in run_dirs]
     groups: dict[str, list[Run]] = {}
     for r in loaded:
-        key = _config_key(r.config) if (r.config.get("train") or {}).get("seed_ids") else f"#{id(r)}"
+        key = repr(sorted(without_seed_ids(r.config).items())) if (r.config.get("train") or {}).get("seed_ids") \
+            else f"#{id(r)}"
         groups.setdefault(key, []).append(r)
     runs = [g[0] if len(g) == 1 else merge_runs(g) for g in groups.values()]
     names = [r.name for r in runs]

@@ -117,6 +117,12 @@ def seed_ids(cfg: C.Config) -> np.ndarray:
     return np.asarray(idx, dtype=np.int32) + cfg.train.seed
 
 
+def without_seed_ids(cfg: dict) -> dict:
+    """A config dict without ``train.seed_ids``: run directories of one config trained in seed subsets
+    (``--seed-ids``) share it."""
+    return {**cfg, "train": {k: v for k, v in (cfg.get("train") or {}).items() if k != "seed_ids"}}
+
+
 def num_seeds(cfg: C.Config) -> int:
     """Seeds this run trains: ``len(train.seed_ids)`` if set, else ``train.seeds``."""
     return len(cfg.train.seed_ids) or cfg.train.seeds

@@ -163,12 +163,17 @@ def grid_trials(cfg: C.Config, space: tuple[Param, ...]) -> list[dict]:
         raise UserError("--grid needs a space of choices only; "
                         f"not: {', '.join(p.field for p in space if p.kind != 'choice')}")
     out = [dict(zip([p.field for p in space], combo)) for combo in itertools.product(*[p.choices for p in space])]
-    for i, values in enumerate(out):
+    return _validated(cfg, out, "grid trial")
+
+
+def _validated(cfg: C.Config, trials: list[dict], label: str) -> list[dict]:
+    """``trials`` unchanged if each makes a valid config of ``cfg``; else one line naming the first that does not."""
+    for i, values in enumerate(trials):
         try:
             cfg.replace(**values)
         except C.ConfigError as e:
-            raise UserError(f"grid trial {i}: {values} make an invalid config: {e}") from None
-    return out
+            raise UserError(f"{label} {i}: {values} make an invalid config: {e}") from None
+    return trials
 
 
 def time_to(rows: list[dict], seeds: list[int], target: float, compile_s: float) -> tuple[float, int, int] | None:
@@ -241,21 +246,16 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
         raise UserError(f"--target {target}: must be in (0, 1]")
     if budget_s is not None and budget_s <= 0:
         raise UserError(f"--budget-s {budget_s}: must be > 0")
-    space = space_for(cfg, space_name) if space_name in SPACES or load_trial_list(Path(space_name)) is None else ()
+    listed = load_trial_list(Path(space_name)) if space_name not in SPACES else None
+    space = () if listed is not None else space_for(cfg, space_name)
     if space_name == "thesis" and any(p.field == "td3.train_freq" for p in space):
         cfg = cfg.replace(**{"td3.train_freq_unit": "episode"})  # Table 7.1: [1-100] updates per episode
-    listed = load_trial_list(Path(space_name)) if space_name not in SPACES else None
     if listed is not None:  # explicit trials: every field any trial sets, the base config's value elsewhere
         fields = list(dict.fromkeys(f for t in listed for f in t))
         base = C.to_dict(cfg)
         default = {f: base[f.split(".")[0]][f.split(".")[1]] if "." in f else base[f] for f in fields}
-        values = [{f: t.get(f, default[f]) for f in fields} for t in listed]
+        values = _validated(cfg, [{f: t.get(f, default[f]) for f in fields} for t in listed], "trial")
         space = tuple(Param(f, "choice", choices=tuple(dict.fromkeys(v[f] for v in values))) for f in fields)
-        for i, v in enumerate(values):
-            try:
-                cfg.replace(**v)
-            except C.ConfigError as e:
-                raise UserError(f"trial {i}: {v} make an invalid config: {e}") from None
     else:
         values = grid_trials(cfg, space) if grid else sample_trials(cfg, space, trials, rng_seed)
     trials = len(values)

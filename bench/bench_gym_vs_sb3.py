@@ -193,6 +193,26 @@ def worker_asp(out: Path, seeds: int, num_envs: int, budget: float) -> None:
     _finish(out, {"replay_bytes_per_seed": per_seed, "metrics_first_seen_s": first_seen, "error": err})
 
 
+def sb3_eval_success(model, eval_env, goal_rng, n_goals: int, ep_len: int) -> float:
+    """SB3's side of the evaluation (SPEC §4): ``n_goals`` goals of the spherical sampler from home, the
+    deterministic policy for at most ``ep_len`` steps on ``eval_env`` (a ``UR3eReachEnv``); success rate."""
+    import numpy as np
+
+    from asp_jax.envs.ur3e import task
+
+    goals = task.spherical_goal(goal_rng.random((n_goals, 3))).astype(np.float32)
+    wins = 0
+    for g in goals:
+        obs, _ = eval_env.reset(options={"init": "home", "goal": g})
+        for _ in range(ep_len):
+            a, _ = model.predict(obs, deterministic=True)
+            obs, _, term, _, info = eval_env.step(a)
+            if term:
+                wins += bool(info["is_success"])
+                break
+    return wins / n_goals
+
+
 def worker_sb3(out: Path, budget: float, seed: int = 0, torch_threads: int | None = None) -> None:
     import gymnasium
     import numpy as np
@@ -202,7 +222,6 @@ def worker_sb3(out: Path, budget: float, seed: int = 0, torch_threads: int | Non
     from stable_baselines3.common.noise import NormalActionNoise
 
     import asp_jax.gym as G
-    from asp_jax.envs.ur3e import task
 
     if torch_threads:
         torch.set_num_threads(torch_threads)
@@ -223,17 +242,7 @@ def worker_sb3(out: Path, budget: float, seed: int = 0, torch_threads: int | Non
     rows: list[dict] = []
 
     def evaluate() -> float:
-        goals = task.spherical_goal(goal_rng.random((EVAL_GOALS, 3))).astype(np.float32)
-        wins = 0
-        for g in goals:
-            obs, _ = eval_env.reset(options={"init": "home", "goal": g})
-            for _ in range(EP_LEN):
-                a, _ = model.predict(obs, deterministic=True)
-                obs, _, term, _, info = eval_env.step(a)
-                if term:
-                    wins += bool(info["is_success"])
-                    break
-        return wins / EVAL_GOALS
+        return sb3_eval_success(model, eval_env, goal_rng, EVAL_GOALS, EP_LEN)
 
     class Cb(BaseCallback):
         def _on_training_start(self) -> None:

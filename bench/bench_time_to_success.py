@@ -44,7 +44,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent))
 
-from bench_gym_vs_sb3 import machine_info, peak_rss_bytes  # noqa: E402
+from bench_gym_vs_sb3 import machine_info, peak_rss_bytes, sb3_eval_success  # noqa: E402
 
 EP_LEN = 200
 EVAL_EVERY = 100
@@ -122,7 +122,6 @@ def worker_sb3(out: Path, recipe: str, seed: int, budget: float, stop_at: float,
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     import asp_jax.gym as G
-    from asp_jax.envs.ur3e import task
 
     torch.set_num_threads(1)
     p = sb3_settings(recipe)
@@ -144,26 +143,13 @@ def worker_sb3(out: Path, recipe: str, seed: int, budget: float, stop_at: float,
         policy_kwargs={"net_arch": p["hidden"]}, seed=seed, device="cpu", verbose=0,
     )
     rows: list[dict] = []
-    state = {"episodes": 0, "stop": False}
-
-    def evaluate() -> float:
-        goals = task.spherical_goal(goal_rng.random((EVAL_GOALS, 3))).astype(np.float32)
-        wins = 0
-        for g in goals:
-            obs, _ = eval_env.reset(options={"init": "home", "goal": g})
-            for _ in range(EP_LEN):
-                a, _ = model.predict(obs, deterministic=True)
-                obs, _, term, _, info = eval_env.step(a)
-                if term:
-                    wins += bool(info["is_success"])
-                    break
-        return wins / EVAL_GOALS
+    state = {"episodes": 0}
 
     class Cb(BaseCallback):
         def _on_step(self) -> bool:
             state["episodes"] += int(np.sum(self.locals["dones"]))
             while state["episodes"] >= (len(rows) + 1) * EVAL_EVERY:
-                ev = evaluate()
+                ev = sb3_eval_success(model, eval_env, goal_rng, EVAL_GOALS, EP_LEN)
                 rows.append({"seed": seed, "episode": (len(rows) + 1) * EVAL_EVERY, "env_steps": self.num_timesteps,
                              "wall_time": round(time.time() - t_launch, 3), "eval_success": ev})
                 _write_curve(out, rows)
