@@ -16,9 +16,11 @@ Imported first by ``asp_jax/__init__.py``.
   (``jax::ParallelBatchMap``) and blocks until done, and when independent QR thunks occupy every
   pool thread nothing is left to run the fanned-out work (seen as a hang in
   ``jax.jit(jax.vmap(prog.init))`` with 2+ seeds and PPO's orthogonal init, hidden 128, on 2 cores).
-  ``serialize_cpu_qr_batches`` lowers a batched QR on CPU as a loop over the batch of unbatched
+  Inside ``with serial_cpu_qr():`` a batched QR on CPU lowers as a loop over the batch of unbatched
   LAPACK calls, which never touch the pool; the per-matrix LAPACK calls and so the results are
-  unchanged (bitwise). Later jaxlib releases compile the parallel path out; there we do nothing.
+  unchanged (bitwise). Not at import: the trainer lowers its programs inside the block, and code that
+  vmaps the learners' ``init`` itself wraps its ``jit`` call the same way. Later jaxlib releases compile
+  the parallel path out; there the block does nothing.
 """
 
 from __future__ import annotations
@@ -102,11 +104,16 @@ def _jaxlib_has_parallel_lapack_batches() -> bool:
     return (0, 10, 0) <= v < (0, 11, 1)
 
 
-def serialize_cpu_qr_batches() -> bool:
-    """Lowers batched ``geqrf``/``householder_product`` (QR) on CPU as ``lax.map`` over the batch
-    (see the module docstring). Returns whether the lowering was patched."""
+@contextlib.contextmanager
+def serial_cpu_qr():
+    """While active, batched ``geqrf``/``householder_product`` (QR) lower on CPU as ``lax.map`` over the
+    batch (see the module docstring); the previous lowering rules come back on exit, so nothing outside
+    the block changes. The trainer lowers its programs inside it (``train.init_state``/``compile_chunk``).
+    Yields whether the rules were patched (False where this jaxlib does not need it, or with
+    ``ASP_JAX_SERIAL_LAPACK=0``)."""
     if os.environ.get("ASP_JAX_SERIAL_LAPACK", "1") == "0" or not _jaxlib_has_parallel_lapack_batches():
-        return False
+        yield False
+        return
     try:
         import math
 
@@ -114,9 +121,10 @@ def serialize_cpu_qr_batches() -> bool:
         from jax._src.interpreters import mlir
         from jax._src.lax import linalg
     except ImportError:  # pragma: no cover - private API moved
-        return False
+        yield False
+        return
     cpu_rules = mlir._platform_specific_lowerings["cpu"]
-    patched = False
+    saved = {}
     for prim in (linalg.geqrf_p, linalg.householder_product_p):
         entry = cpu_rules.get(prim)
         if entry is None or getattr(entry.rule, "_asp_jax_serial", False):
@@ -139,9 +147,12 @@ def serialize_cpu_qr_batches() -> bool:
             return mlir.lower_fun(serial, multiple_results=_multiple)(ctx, *args)
 
         rule._asp_jax_serial = True
+        saved[prim] = entry
         mlir.register_lowering(prim, rule, platform="cpu", inline=entry.inline)
-        patched = True
-    return patched
+    try:
+        yield bool(saved)
+    finally:
+        cpu_rules.update(saved)
 
 
 def fusion_emitters_disabled() -> bool:
@@ -149,4 +160,3 @@ def fusion_emitters_disabled() -> bool:
 
 
 configure_xla_flags()
-serialize_cpu_qr_batches()

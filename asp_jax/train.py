@@ -157,12 +157,14 @@ def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = Fal
 
 
 def init_state(prog, mesh, seeds, init_hook=None):
-    """The vmapped initial state of ``seeds`` (placed with ``place``), born split over ``mesh``;
-    ``init_hook(state, prog) -> state`` runs inside the same compiled function."""
+    """The vmapped initial state of ``seeds`` (placed with ``place``), born split over ``mesh`` (None:
+    the default device); ``init_hook(state, prog) -> state`` runs inside the same compiled function."""
     init = jax.vmap(prog.init)
     if init_hook is not None:
         init = lambda s, f=init: init_hook(f(s), prog)
-    return jax.jit(init, out_shardings=sharding.leading_axis_sharding(mesh, jax.eval_shape(init, seeds)))(seeds)
+    shard = None if mesh is None else sharding.leading_axis_sharding(mesh, jax.eval_shape(init, seeds))
+    with _runtime.serial_cpu_qr():
+        return jax.jit(init, out_shardings=shard)(seeds)
 
 
 def place(x, mesh):
@@ -207,7 +209,8 @@ def compile_chunk(prog, state, seeds, mesh=None):
         fn = jax.jit(chunk, in_shardings=(lead(mesh, state), lead(mesh, seeds)), out_shardings=out_sh,
                      donate_argnums=0)
     t0 = time.perf_counter()
-    compiled = fn.lower(state, seeds).compile(compiler_options=compiler_options(prog.cfg))
+    with _runtime.serial_cpu_qr():
+        compiled = fn.lower(state, seeds).compile(compiler_options=compiler_options(prog.cfg))
     return compiled, time.perf_counter() - t0
 
 

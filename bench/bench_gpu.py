@@ -56,7 +56,7 @@ for _p in (BENCH, ROOT):
 PARTS = ("a_env", "b_program", "c_sweep", "d_fast", "e_correctness")
 # Seconds per part on the GPU (sum 450 s, + ~20 s for gpu.sh's wheels and checks: <= 8 min; bench/GPU.md).
 BUDGETS = {"a_env": 120, "b_program": 140, "c_sweep": 40, "d_fast": 60, "e_correctness": 90}
-QUICK_BUDGETS = {p: 120 for p in PARTS}  # guards only: --quick takes seconds per part
+QUICK_BUDGETS = {p: 900 for p in PARTS}  # hang guards only: --quick takes seconds to minutes per part (load)
 GRACE_S = 10  # a part's process is killed this long after its budget (it stops itself before)
 PACKAGES = ["jax", "jaxlib", "jax-cuda13-plugin", "jax-cuda12-plugin", "mujoco", "mujoco-mjx", "brax", "flax",
             "optax", "chex", "orbax-checkpoint", "numpy", "warp-lang"]

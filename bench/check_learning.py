@@ -30,7 +30,7 @@ def pointmass_1d_time_learns() -> tuple[float, float]:
         "ppo.hidden=64", "train.eval_goals=50"])
     prog = Program.build(cfg)
     seeds = train.seed_array(cfg)
-    state = jax.jit(jax.vmap(prog.init))(seeds)
+    state = train.init_state(prog, None, seeds)
     untrained = jax.jit(jax.vmap(lambda s, sd: prog.evaluate(s, sd, jax.numpy.int32(0))))(state, seeds)
     before = float(np.mean(untrained["success"]))
     with tempfile.TemporaryDirectory() as d:

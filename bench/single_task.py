@@ -37,8 +37,8 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
+from asp_jax import _runtime, replay
 from asp_jax import config as C
-from asp_jax import replay
 from asp_jax.agents import ppo, td3
 from asp_jax.envs import make_from_config
 
@@ -286,9 +286,10 @@ def train_single(cfg: C.Config, seeds: int | None = None) -> dict:
     seed_ids = jnp.arange(seeds, dtype=jnp.int32) + cfg.train.seed
 
     t0 = time.perf_counter()
-    carry = jax.jit(jax.vmap(prog.init))(seed_ids)
     chunk = jax.jit(prog.chunk, static_argnums=2, donate_argnums=0)
-    compiled = chunk.lower(carry, jnp.int32(0), prog.iters_per_chunk).compile()
+    with _runtime.serial_cpu_qr():  # PPO's orthogonal init under vmap (asp_jax/_runtime.py)
+        carry = jax.jit(jax.vmap(prog.init))(seed_ids)
+        compiled = chunk.lower(carry, jnp.int32(0), prog.iters_per_chunk).compile()
     compile_s = time.perf_counter() - t0
 
     rows: list[dict] = []

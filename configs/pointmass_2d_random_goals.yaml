@@ -1,9 +1,11 @@
 # Thesis §6.5.2 (Fig. 6.7): random goals from random initial states, Table 6.1 defaults for Bob.
+# Thesis-faithful (issue 18): the thesis's own TD3, with its uniform target noise (§5.3).
 name: pointmass_2d_random_goals
 env: {name: pointmass, dim: 2, init: random}
 ppo: {lr: 0.001, clip_eps: 0.2, max_grad_norm: 0.5, epochs: 10, gamma: 0.99, gae_lambda: 0.95,
       vf_coef: 0.5, ent_coef: 0.0, hidden: 128, max_steps: 100}
 td3: {actor_lr: 0.0001, critic_lr: 0.001, buffer_size: 1000000, gamma: 0.99, policy_delay: 2,
-      target_noise: 0.2, target_noise_clip: 0.5, hidden: 128, max_steps: 100, expl_noise: 0.01, batch_size: 128, train_freq: 1, train_freq_unit: step}
+      target_noise: 0.2, target_noise_clip: 0.5, hidden: 128, max_steps: 100, expl_noise: 0.01, batch_size: 128, train_freq: 1, train_freq_unit: step,
+      uniform_target_noise: true}
 curriculum: {name: random}
 train: {episodes: 4000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}

@@ -1,12 +1,13 @@
 # Thesis §7.3 (Fig. 7.4), Table B.4: UR3e, sparse reward, random goals.
 # Table 7.1 with the values of the random search (Appendix B); training from random initial states (§7.1),
 # evaluation every 100 episodes on 20 goals from the quarter sphere, from the home pose.
+# Thesis-faithful (issue 18): the thesis's own TD3, with its uniform target noise (§5.3).
 name: ur3e_sparse_random
 env: {name: ur3e, reward: sparse, init: random, goal_sampler: spherical}
 ppo: {lr: 0.001, clip_eps: 0.2, max_grad_norm: 0.5, epochs: 10, gamma: 0.99, gae_lambda: 0.95,
       vf_coef: 0.5, ent_coef: 0.0, hidden: 128, max_steps: 100}
 td3: {actor_lr: 0.000740, critic_lr: 0.001, expl_noise: 0.280, batch_size: 32, buffer_size: 1000000, gamma: 0.99,
       policy_delay: 2, target_noise: 0.2, target_noise_clip: 0.5, hidden: 512, max_steps: 250,
-      train_freq: 76, train_freq_unit: episode}
+      train_freq: 76, train_freq_unit: episode, uniform_target_noise: true}
 curriculum: {name: random}
 train: {episodes: 10000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}

@@ -4,6 +4,11 @@ from __future__ import annotations
 
 from asp_jax import config as C
 
+# The one wall-clock limit of the suite: a hang guard for tests that run subprocesses, far above what any
+# of them takes on 2 loaded cores (the slowest, a two-process run, takes ~1 min quiet), so load cannot
+# trip it; only a hang does.
+HANG_GUARD_S = 1800
+
 TINY = {
     "env": {"name": "pointmass", "dim": 1},
     "ppo": {"hidden": 16, "max_steps": 8, "epochs": 2},

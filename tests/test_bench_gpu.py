@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from tests import _bench
+from tests._tiny import HANG_GUARD_S
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "bench" / "bench_gpu.py"
@@ -34,7 +35,7 @@ def _pos(x) -> bool:
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("gpu") / "q.json"
     proc = subprocess.run(["bash", str(ROOT / "bench" / "gpu.sh"), "--quick", "--json", str(out)], cwd=ROOT,
-                          env=_env(), capture_output=True, text=True, timeout=900)
+                          env=_env(), capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert proc.returncode == 0, (proc.stdout[-3000:], proc.stderr[-3000:])
     return json.loads(out.read_text())
 
@@ -95,7 +96,8 @@ def test_quick_has_every_part_with_numbers(quick):
 def test_missing_fast_config_is_a_stated_skip(tmp_path):
     out = tmp_path / "d.json"
     proc = subprocess.run([sys.executable, str(SCRIPT), "--parts", "d_fast", "--fast-config", "configs/no_such.yaml",
-                           "--json", str(out)], cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=120)
+                           "--json", str(out)], cwd=ROOT, env=_env(), capture_output=True, text=True,
+                          timeout=HANG_GUARD_S)
     assert proc.returncode == 0, proc.stderr[-3000:]
     rec = json.loads(out.read_text())["parts"]["d_fast"]
     assert rec["status"] == "skipped" and "configs/no_such.yaml" in rec["skipped"] and rec["result"] == {}
@@ -107,7 +109,7 @@ def test_a_part_past_its_budget_is_killed_and_marked(tmp_path):
     out = tmp_path / "k.json"
     proc = subprocess.run([sys.executable, str(SCRIPT), "--parts", "b_program,d_fast", "--budget-scale",
                            "0.001", "--fast-config", "configs/no_such.yaml", "--json", str(out)], cwd=ROOT,
-                          env=_env(), capture_output=True, text=True, timeout=120)
+                          env=_env(), capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert proc.returncode == 0, proc.stderr[-3000:]
     parts = json.loads(out.read_text())["parts"]
     b = parts["b_program"]

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from tests import _bench
+from tests._tiny import HANG_GUARD_S
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "bench" / "bench_learner.py"
@@ -33,7 +34,7 @@ def test_update_flops_by_hand():
 def test_quick_update_phase_rows(tmp_path):
     out = tmp_path / "learner.json"
     r = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--part", "updates", "--json", str(out)],
-                       capture_output=True, text=True, cwd=ROOT, timeout=600)
+                       capture_output=True, text=True, cwd=ROOT, timeout=HANG_GUARD_S)
     assert r.returncode == 0, r.stderr[-2000:]
     rows = json.loads(out.read_text())["updates"]
     assert [(x["kind"], x["loop"]) for x in rows] == [("bare", "update_many"), ("program", "block"),

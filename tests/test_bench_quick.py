@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from tests import _bench
+from tests._tiny import HANG_GUARD_S
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "bench" / "bench_gym_vs_sb3.py"
@@ -46,7 +47,7 @@ def test_throughput_subset_runs(tmp_path):
     out = tmp_path / "r.json"
     cmd = [sys.executable, str(SCRIPT), "--only", "throughput", "--batch", "4", "--steps", "2", "--min-time", "0.2",
            "--gym-steps", "300", "--vec-n", "2", "--json", str(out)]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=240, cwd=ROOT)
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=HANG_GUARD_S, cwd=ROOT)
     assert proc.returncode == 0, proc.stderr[-3000:]
     (row,) = json.loads(out.read_text())["throughput"]
     assert row["B"] == 4 and row["mjx_compile_s"] > 0

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from asp_jax import config as C
+from tests._tiny import HANG_GUARD_S
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -90,7 +91,7 @@ def test_asp_window_her_config_is_b7_plus_hindsight():
 def test_cli_bad_config_exits_with_one_line(tmp_path):
     p = write(tmp_path, "td3: {actor_lr: -1}\n")
     r = subprocess.run(
-        [sys.executable, "-m", "asp_jax.cli", "config", str(p)], capture_output=True, text=True, timeout=120
+        [sys.executable, "-m", "asp_jax.cli", "config", str(p)], capture_output=True, text=True, timeout=HANG_GUARD_S
     )
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()

@@ -9,6 +9,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from asp_jax import _runtime
+from tests._tiny import HANG_GUARD_S
 
 _COMPILED_AS = (
     "import asp_jax, jax, jax.numpy as jnp\n"
@@ -24,7 +25,8 @@ def _default_compile(**env) -> str:
     """How XLA compiles by default in a fresh process that imports asp_jax first: as with the fusion
     emitters 'off' or 'on' (compared with the same program compiled with the option set explicitly)."""
     env = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"} | {"JAX_COMPILATION_CACHE_DIR": ""} | env
-    out = subprocess.run([sys.executable, "-c", _COMPILED_AS], env=env, capture_output=True, text=True, timeout=120)
+    out = subprocess.run([sys.executable, "-c", _COMPILED_AS], env=env, capture_output=True, text=True,
+                         timeout=HANG_GUARD_S)
     assert out.returncode == 0, out.stderr[-2000:]
     return out.stdout.strip().splitlines()[-1]
 
@@ -37,33 +39,41 @@ def test_fusion_emitters_are_off_for_mjx():
     assert _default_compile(ASP_JAX_FUSION_EMITTERS="1") == "on"
 
 
-def test_batched_qr_is_serialised_and_unchanged():
-    """The patched lowering (a loop of unbatched LAPACK calls) gives bitwise the per-matrix results."""
-    assert _runtime._jaxlib_has_parallel_lapack_batches() is False or _runtime.serialize_cpu_qr_batches() is False
+def test_batched_qr_is_serialised_only_inside_the_block_and_unchanged():
+    """Inside ``serial_cpu_qr`` a batched QR lowers as a loop of unbatched LAPACK calls with bitwise the
+    per-matrix results; ``import asp_jax`` and leaving the block leave jax's own lowering in place."""
     x = jax.random.normal(jax.random.PRNGKey(0), (6, 40, 24))
-    text = jax.jit(jax.vmap(jnp.linalg.qr)).lower(x).as_text()
-    batched_q, batched_r = jax.jit(jax.vmap(jnp.linalg.qr))(x)
+    qr = lambda: jax.jit(lambda a: jax.vmap(jnp.linalg.qr)(a))  # a new function each time: jax caches
+    outside = qr().lower(x).as_text()                              # lowerings per traced function
+    with _runtime.serial_cpu_qr() as patched:
+        inside = qr().lower(x).as_text()
+        batched_q, batched_r = qr()(x)
+    assert patched == _runtime._jaxlib_has_parallel_lapack_batches()
+    assert qr().lower(x).as_text() == outside  # rules restored
     for i in range(x.shape[0]):
         q, r = jax.jit(jnp.linalg.qr)(x[i])
         np.testing.assert_array_equal(np.asarray(batched_q[i]), np.asarray(q))
         np.testing.assert_array_equal(np.asarray(batched_r[i]), np.asarray(r))
-    if _runtime._jaxlib_has_parallel_lapack_batches():
-        assert "while" in text  # lowered as a loop over the batch
+    if patched:
+        assert "while" in inside and "while" not in outside  # lowered as a loop over the batch only inside
 
 
 def test_vmapped_orthogonal_init_with_several_seeds_does_not_hang():
-    """jaxlib 0.10.x deadlocked here (several batched QR thunks holding every pool thread)."""
+    """jaxlib 0.10.x deadlocked here (several batched QR thunks holding every pool thread); the learners'
+    vmapped init is lowered inside ``serial_cpu_qr``, as the trainer's ``init_state`` does."""
     code = (
         "import jax, jax.numpy as jnp\n"
+        "from asp_jax import _runtime\n"
         "from asp_jax.agents import ppo, td3\n"
         "from asp_jax import config as C\n"
         "cfg = C.from_dict({'ppo': {'hidden': 128}, 'td3': {'hidden': 128}})\n"
         "a = ppo.from_config(cfg.ppo, 32, 5); b = td3.from_config(cfg.td3, 19, 5)\n"
         "f = jax.jit(jax.vmap(lambda k: (ppo.init(a, k), td3.init(b, k))))\n"
-        "for n in (2, 3, 4):\n"
-        "    jax.block_until_ready(f(jax.random.split(jax.random.PRNGKey(n), n)))\n"
+        "with _runtime.serial_cpu_qr():\n"
+        "    for n in (2, 3, 4):\n"
+        "        jax.block_until_ready(f(jax.random.split(jax.random.PRNGKey(n), n)))\n"
         "print('ok')\n"
     )
     env = dict(os.environ, JAX_COMPILATION_CACHE_DIR="")
-    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=240)
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert out.returncode == 0 and out.stdout.strip().endswith("ok"), out.stderr[-2000:]

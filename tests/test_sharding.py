@@ -18,7 +18,7 @@ import pytest
 
 from asp_jax import config as C
 from asp_jax.sharding import seed_devices
-from tests._tiny import TINY_ASP
+from tests._tiny import HANG_GUARD_S, TINY_ASP
 
 TINY = C.apply_overrides(TINY_ASP, {"name": "shard"})
 NUMERIC = ("eval_success", "train_success", "alice_ep_len", "td3_critic_loss", "td3_q", "ppo_loss")
@@ -37,12 +37,12 @@ def _config(tmp_path: Path, **overrides) -> Path:
     return path
 
 
-def _train(args: list[str], env: dict, timeout: int = 300) -> subprocess.Popen:
+def _train(args: list[str], env: dict) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "asp_jax.cli", "train", *args, "--no-progress", "--no-plots"],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def _wait(procs: list[subprocess.Popen], timeout: int = 300) -> list[str]:
+def _wait(procs: list[subprocess.Popen], timeout: int = HANG_GUARD_S) -> list[str]:
     outs = []
     try:
         for p in procs:

@@ -86,7 +86,7 @@ def test_bob_minibatches_are_relabelled_exactly_with_her_or_hindsight(name, rela
 def _chunk_once(cfg, seeds):
     prog = Program.build(cfg)
     seeds = np.asarray(seeds, np.int32)
-    state = jax.jit(jax.vmap(prog.init))(seeds)
+    state = train.init_state(prog, None, seeds)
     compiled, _ = train.compile_chunk(prog, state, seeds)
     return compiled(state, seeds)
 
@@ -117,7 +117,7 @@ def test_static_update_loop_equals_general_loop():
     seeds = np.asarray([0, 1], np.int32)
     results = []
     for p in (prog, general):
-        state = jax.jit(jax.vmap(p.init))(seeds)
+        state = train.init_state(p, None, seeds)
         compiled, _ = train.compile_chunk(p, state, seeds)
         state, _ = compiled(state, seeds)
         state, out = compiled(state, seeds)
