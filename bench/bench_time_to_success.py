@@ -26,6 +26,7 @@ against wall-clock seconds and against env steps per seed, all runs).
     python bench/bench_time_to_success.py --runs asp-fast-5 asp-thesis-5 sb3-thesis-1 --budget 1800 \\
         --json bench/data/time_to_success.json --plot docs/img/time_to_success.png
     python bench/bench_time_to_success.py --quick   # smoke: tiny budget, sb3-thesis-1 and asp-fast-1
+    python bench/bench_time_to_success.py --merge a.json b.json --plot all.png   # runs made separately
 """
 
 from __future__ import annotations
@@ -240,18 +241,58 @@ def run_one(name: str, budget: float, stop_at: float, warm_cache: bool) -> dict:
     return res
 
 
+def print_header() -> None:
+    print(f"{'run':>14} {'evals':>5} {'final':>5} {'t->0.5 s':>8} {'t->0.8 s':>8} {'steps->0.8':>10} "
+          f"{'RSS MiB':>8} {'budget?':>7} machine", flush=True)
+
+
+def print_row(r: dict) -> None:
+    t5, t8 = r["to"]["0.5"], r["to"]["0.8"]
+    fmt = lambda x, s: format(x, s) if x is not None else "-"
+    print(f"{r['name']:>14} {r['evaluations']:>5} {fmt(r['final_success'], '5.2f')} "
+          f"{fmt(t5 and t5['wall_s'], '8.0f')} {fmt(t8 and t8['wall_s'], '8.0f')} "
+          f"{fmt(t8 and t8['env_steps_per_seed'], '10.0f')} {fmt(r['peak_rss_mib'], '8.0f')} "
+          f"{'hit' if r['hit_budget'] else '':>7} {r.get('machine', '')}", flush=True)
+
+
+def merge(paths: list[Path], json_out: Path | None, plot_out: Path | None) -> None:
+    """Combines the results of several race JSONs (runs made in separate invocations) into one table and
+    plot; each result keeps its file's date and CPU (``machine``), so rows from different machines show."""
+    results, sources = [], []
+    for path in paths:
+        try:
+            d = json.loads(path.read_text())
+            info, rs = d["info"], d["results"]
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise SystemExit(f"--merge {path}: not a bench_time_to_success JSON ({type(e).__name__}: {e})") from None
+        sources.append({"file": str(path), "info": info})
+        for r in rs:
+            results.append({**r, "seeds": r.get("seeds", int(r["name"].split("-")[-1])),
+                            "machine": f"{info['date'][:10]} {info['cpu']}"})
+    print_header()
+    for r in results:
+        print_row(r)
+    if json_out:
+        json_out.parent.mkdir(parents=True, exist_ok=True)
+        json_out.write_text(json.dumps({"merged_from": sources, "results": results}, indent=1))
+    if plot_out:
+        plot(results, plot_out)
+
+
 def plot(results: list[dict], path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4 + 0.12 * len(results)), sharey=True)
     for r in results:
         if not r["curve"]:
             continue
         style = "-" if r["library"] == "asp" else "--"
         label = f"{'asp_jax' if r['library'] == 'asp' else 'SB3'} {r['recipe']}, {r['seeds']} seed(s)"
+        if len({q.get("machine") for q in results}) > 1:
+            label += f" ({r['machine']})"
         xs = [p["wall_time"] for p in r["curve"]]
         ys = [p["eval_success"] for p in r["curve"]]
         axes[0].plot(xs, ys, style, label=label)
@@ -261,9 +302,10 @@ def plot(results: list[dict], path: Path) -> None:
         ax.set_xlabel(xl)
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("mean eval success (20 goals from home)")
-    axes[0].legend(fontsize=8)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
     fig.suptitle("UR3e sparse, HER: evaluation success against time and env steps")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.045 * ((len(labels) + 1) // 2), 1, 1))
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
 
@@ -276,6 +318,8 @@ def main(argv=None) -> None:
     p.add_argument("--warm-cache", action="store_true", help="asp_jax: use the compilation cache")
     p.add_argument("--quick", action="store_true", help="smoke: sb3-thesis-1 and asp-fast-1, 120 s budget")
     p.add_argument("--json", type=Path)
+    p.add_argument("--merge", nargs="+", type=Path, metavar="JSON",
+                   help="no runs: combine the results of earlier --json files (one table, --plot, --json)")
     p.add_argument("--plot", type=Path)
     p.add_argument("--worker", choices=("asp", "sb3"), help=argparse.SUPPRESS)
     p.add_argument("--worker-out", type=Path, help=argparse.SUPPRESS)
@@ -284,6 +328,8 @@ def main(argv=None) -> None:
     p.add_argument("--seed", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--t-launch", type=float, help=argparse.SUPPRESS)
     a = p.parse_args(argv)
+    if a.merge:
+        return merge(a.merge, a.json, a.plot)
     if a.worker == "asp":
         return worker_asp(a.worker_out, a.recipe, a.seeds, a.budget, a.stop_at, a.t_launch)
     if a.worker == "sb3":
@@ -299,17 +345,11 @@ def main(argv=None) -> None:
     info = machine_info()
     print(json.dumps(info), flush=True)
     results = []
-    print(f"{'run':>14} {'evals':>5} {'final':>5} {'t->0.5 s':>8} {'t->0.8 s':>8} {'steps->0.8':>10} "
-          f"{'RSS MiB':>8} {'budget?':>7}", flush=True)
+    print_header()
     for name in runs:
         r = run_one(name, budget, a.stop_at, a.warm_cache)
         results.append(r)
-        t5, t8 = r["to"]["0.5"], r["to"]["0.8"]
-        fmt = lambda x, s: format(x, s) if x is not None else "-"
-        print(f"{name:>14} {r['evaluations']:>5} {fmt(r['final_success'], '5.2f')} "
-              f"{fmt(t5 and t5['wall_s'], '8.0f')} {fmt(t8 and t8['wall_s'], '8.0f')} "
-              f"{fmt(t8 and t8['env_steps_per_seed'], '10.0f')} {r['peak_rss_mib']:>8.0f} "
-              f"{'hit' if r['hit_budget'] else '':>7}", flush=True)
+        print_row(r)
         for e in r["errors"]:
             print("  worker error:", e[-400:])
         out = {"info": info, "results": results, "loadavg_after": os.getloadavg()}

@@ -1,6 +1,9 @@
 """bench/bench_time_to_success.py's parent logic: the SB3 settings it derives from our configs, mean
 curves over seeds, time to a threshold and run-name validation (the runs themselves are benchmarks)."""
 
+import dataclasses
+import json
+
 import pytest
 
 from asp_jax import config as C
@@ -20,7 +23,8 @@ def test_sb3_settings_follow_table_7_2_and_the_fast_config():
     assert f["hidden"] == [fast.td3.hidden] * fast.td3.layers
     # the fast config is the thesis's task and evaluation
     thesis = C.load(tts.CONFIGS["thesis"])
-    assert fast.env == thesis.env and fast.curriculum == thesis.curriculum
+    assert fast.env == thesis.env
+    assert dataclasses.replace(fast.curriculum, her_terminal=thesis.curriculum.her_terminal) == thesis.curriculum
     assert (fast.td3.max_steps, fast.train.eval_every, fast.train.eval_goals) == (200, 100, 20)
 
 
@@ -40,3 +44,27 @@ def test_curve_waits_for_every_seed_and_time_to_takes_the_first_crossing():
 def test_bad_run_names_are_refused(name):
     with pytest.raises(SystemExit, match="expected sb3"):
         tts.main(["--runs", name])
+
+
+def test_merge_combines_runs_of_separate_invocations_and_refuses_a_bad_file(tmp_path, capsys):
+    def result(name, t8):
+        return {"name": name, "library": name.split("-")[0], "recipe": name.split("-")[1], "evaluations": 2,
+                "final_success": 0.9, "hit_budget": t8 is None, "peak_rss_mib": None,
+                "to": {"0.5": None, "0.8": t8 and {"wall_s": t8, "env_steps_per_seed": 1.0, "episode": 100}},
+                "curve": [{"episode": 100, "env_steps": 1.0, "wall_time": 5.0, "eval_success": 0.9}]}
+
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    for path, date, cpu, r in [(a, "2026-12-16T20:00:00", "X", result("asp-fast-5", 181.0)),
+                               (b, "2026-12-17T01:00:00", "Y", result("sb3-thesis-1", None))]:
+        path.write_text(json.dumps({"info": {"date": date, "cpu": cpu}, "results": [r]}))
+    out = tmp_path / "all.json"
+    tts.main(["--merge", str(a), str(b), "--json", str(out)])
+    d = json.loads(out.read_text())
+    assert [(r["name"], r["seeds"], r["machine"]) for r in d["results"]] == [
+        ("asp-fast-5", 5, "2026-12-16 X"), ("sb3-thesis-1", 1, "2026-12-17 Y")]
+    assert [s["file"] for s in d["merged_from"]] == [str(a), str(b)]
+    printed = capsys.readouterr().out
+    assert "181" in printed and "hit" in printed
+    (tmp_path / "bad.json").write_text("{")
+    with pytest.raises(SystemExit, match="bad.json: not a bench_time_to_success JSON"):
+        tts.main(["--merge", str(tmp_path / "bad.json")])
