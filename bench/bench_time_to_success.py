@@ -286,12 +286,13 @@ def plot(results: list[dict], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4 + 0.12 * len(results)), sharey=True)
+    several_machines = len({r.get("machine") for r in results}) > 1
     for r in results:
         if not r["curve"]:
             continue
         style = "-" if r["library"] == "asp" else "--"
         label = f"{'asp_jax' if r['library'] == 'asp' else 'SB3'} {r['recipe']}, {r['seeds']} seed(s)"
-        if len({q.get("machine") for q in results}) > 1:
+        if several_machines:
             label += f" ({r['machine']})"
         xs = [p["wall_time"] for p in r["curve"]]
         ys = [p["eval_success"] for p in r["curve"]]
