@@ -37,6 +37,17 @@ def _load_config(args):
 AUTO_HOST_DEVICES = 8
 
 
+def _episode_list(text: str) -> tuple[int, ...]:
+    """``--at 4000,10000``: positive episode counts."""
+    try:
+        out = tuple(int(v) for v in text.split(",") if v.strip())
+    except ValueError:
+        out = ()
+    if not out or min(out) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected episode counts like 4000,10000")
+    return out
+
+
 def _auto_host_devices(n: int) -> None:
     """One CPU device per seed (or sweep trial), at most ``AUTO_HOST_DEVICES``, unless ``XLA_FLAGS`` sets a
     device count itself or jax is already running (e.g. called from Python after other work)."""
@@ -183,6 +194,9 @@ def cmd_plot(args) -> int:
     for d in args.run_dirs:
         if not (d / "metrics.csv").is_file():
             raise UserError(f"{d}: no metrics.csv here; is this a run directory written by 'asp-jax train'?")
+    if args.table:
+        print(plots.markdown_table(plots.summary_table(list(args.run_dirs), tuple(args.at)), tuple(args.at)))
+        return 0
     out = args.out or (args.run_dirs[0] / "plots")
     for p in plots.plot_runs(list(args.run_dirs), out):
         print(p)
@@ -291,6 +305,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("plot", help="write PNG figures for one or more run directories")
     p.add_argument("run_dirs", type=Path, nargs="+")
     p.add_argument("--out", type=Path, help="folder for the PNGs (default FIRST_RUN/plots)")
+    p.add_argument("--table", action="store_true",
+                   help="print a Markdown table of evaluation success (mean ± std over seeds) instead of figures")
+    p.add_argument("--at", type=_episode_list, default=(), metavar="E,F",
+                   help="with --table: also the success at these episodes per seed, e.g. --at 4000,10000")
     p.set_defaults(func=cmd_plot)
 
     p = sub.add_parser("render", help="video of a trained UR3e run: Bob reaching goals (and Alice proposing them)")

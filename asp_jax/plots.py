@@ -373,8 +373,11 @@ def plot_runs(run_dirs: list[Path], out_dir: Path, *, curriculum_seed: int = 0,
     return [p for p in written if p is not None]
 
 
-def summary_table(run_dirs: list[Path]) -> list[dict]:
-    """Per run: final evaluation success mean/std over seeds, at each seed's last evaluation."""
+def summary_table(run_dirs: list[Path], at_episodes: tuple[int, ...] = ()) -> list[dict]:
+    """Per run (run directories of one config that trained different seeds count as one run): evaluation
+    success mean/std over seeds at each seed's last evaluation; and for each ``E`` of ``at_episodes`` the
+    per-seed success at episode ``E`` (``at[E]``: ``values``, ``mean``, ``std`` over the seeds that reached
+    it, Bob's mean ``env_steps`` per seed there), so runs of unequal length compare at equal length."""
     rows = []
     for r in load_runs([Path(p) for p in run_dirs]):
         row: dict = {"label": r.label, "run_dir": str(r.path), "env": r.env, "curriculum": r.curriculum,
@@ -391,9 +394,38 @@ def summary_table(run_dirs: list[Path]) -> list[dict]:
                 row[f"{col}_mean"], row[f"{col}_std"] = mean, std
             else:
                 row[col] = mean
+        row["at"] = {}
+        for e in at_episodes:
+            j = np.flatnonzero(r.episodes == e)
+            vals, steps = ((r.table["eval_success"][:, j[0]], r.table["env_steps"][:, j[0]]) if len(j)
+                           else (np.full(r.n_seeds, np.nan),) * 2)
+            mean, std = (float(v[0]) for v in _nanstats(vals[:, None]))
+            row["at"][int(e)] = {"values": [None if not np.isfinite(v) else float(v) for v in vals],
+                                 "mean": mean, "std": std, "env_steps": float(_nanstats(steps[:, None])[0][0])}
         rows.append(row)
     return rows
 
 
-__all__ = ["Run", "curriculum_figure", "load_run", "load_runs", "moving_average",
+def markdown_table(rows: list[dict], at_episodes: tuple[int, ...] = ()) -> str:
+    """``summary_table`` rows as a Markdown table: success mean ± std over seeds (per-seed values in
+    brackets) at each episode of ``at_episodes`` and at the last evaluation; "–" where no seed got there."""
+    def cell(mean, std, values=None):
+        if not np.isfinite(mean):
+            return "–"
+        got = [v for v in (values or []) if v is not None]
+        each = f" ({', '.join(f'{v:.2f}' for v in got)})" if values else ""
+        short = f", {len(got)} of {len(values)} seeds" if values and len(got) < len(values) else ""
+        return f"{mean:.2f} ± {std:.2f}{each}{short}"
+
+    head = ["run", "seeds"] + [f"eval success at {e:,}" for e in at_episodes] + ["last evaluation (episode)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        ats = [cell(r["at"][e]["mean"], r["at"][e]["std"], r["at"][e]["values"]) for e in at_episodes]
+        last = cell(r["eval_success_mean"], r["eval_success_std"])
+        ep = f" ({r['episode']:,.0f})" if np.isfinite(r["episode"]) else ""
+        lines.append("| " + " | ".join([r["label"], str(r["seeds"]), *ats, last + ep]) + " |")
+    return "\n".join(lines)
+
+
+__all__ = ["Run", "curriculum_figure", "load_run", "load_runs", "markdown_table", "moving_average",
            "plot_runs", "summary_table"]

@@ -158,13 +158,20 @@ def build_sharded(cfg: C.Config, devices: int | None, split_episodes: bool = Fal
 
 def init_state(prog, mesh, seeds, init_hook=None):
     """The vmapped initial state of ``seeds`` (placed with ``place``), born split over ``mesh`` (None:
-    the default device); ``init_hook(state, prog) -> state`` runs inside the same compiled function."""
+    the default device); ``init_hook(state, prog) -> state`` runs inside the same compiled function.
+    It runs once, so it compiles at XLA's backend optimisation level 0: on CPU LLVM's passes were most of
+    its compile time (UR3e fast config, 5 seeds: 15.5 s -> 3.0 s; tiny ASP, 2 Alices: 55.6 s -> 4.4 s;
+    AMD EPYC, 2 cores) and its run time is the same (2.7 s)."""
     init = jax.vmap(prog.init)
     if init_hook is not None:
         init = lambda s, f=init: init_hook(f(s), prog)
     shard = None if mesh is None else sharding.leading_axis_sharding(mesh, jax.eval_shape(init, seeds))
     with _runtime.serial_cpu_qr():
-        return jax.jit(init, out_shardings=shard)(seeds)
+        fn = jax.jit(init, out_shardings=shard).lower(seeds).compile(compiler_options=INIT_COMPILER_OPTIONS)
+    return fn(seeds)
+
+
+INIT_COMPILER_OPTIONS = {"xla_backend_optimization_level": 0}
 
 
 def place(x, mesh):

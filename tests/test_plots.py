@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import csv
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -10,6 +12,7 @@ from PIL import Image
 
 from asp_jax import plots, rundir
 from tests._rundir import write_run_dir
+from tests._tiny import HANG_GUARD_S
 
 C0, C1 = (31, 119, 180), (255, 127, 14)  # matplotlib's first two cycle colours: runs 1 and 2
 
@@ -104,6 +107,36 @@ def test_summary_table_matches_last_evaluation(tmp_path):
     assert row["eval_success_mean"] == pytest.approx(np.mean(last))
     assert row["eval_success_std"] == pytest.approx(np.std(last))
     assert row["seeds"] == 3 and row["episode"] == 500 and row["label"] == "exp"
+
+
+def test_table_at_equal_episodes_compares_runs_of_unequal_length(tmp_path):
+    """``--table --at``: each run's per-seed success at episode E, read from its metrics.csv; a run that
+    ended before E shows "–" there, and the command prints the same numbers."""
+    long = write_run_dir(tmp_path / "long", name="long", seeds=3, episodes=600, write_curriculum=False)
+    short = write_run_dir(tmp_path / "short", name="short", seeds=2, episodes=300, write_curriculum=False,
+                          rng=1)
+    with (long / "metrics.csv").open() as f:
+        at300 = [float(r["eval_success"]) for r in csv.DictReader(f) if r["episode"] == "300"]
+    rows = plots.summary_table([long, short], at_episodes=(300, 600))
+    assert rows[0]["at"][300]["values"] == pytest.approx(at300)
+    assert rows[0]["at"][300]["mean"] == pytest.approx(np.mean(at300))
+    assert rows[0]["at"][300]["std"] == pytest.approx(np.std(at300))
+    assert rows[0]["at"][600]["mean"] == pytest.approx(rows[0]["eval_success_mean"])  # its last evaluation
+    assert rows[1]["at"][600]["values"] == [None, None] and np.isnan(rows[1]["at"][600]["mean"])
+    table = plots.markdown_table(rows, (300, 600)).splitlines()
+    assert table[0] == "| run | seeds | eval success at 300 | eval success at 600 | last evaluation (episode) |"
+    cells = [c.strip() for c in table[2].split("|")[1:-1]]
+    assert cells[:2] == ["long", "3"]
+    assert cells[2].startswith(f"{np.mean(at300):.2f} ± {np.std(at300):.2f} (")
+    assert [c.strip() for c in table[3].split("|")[1:-1]][3] == "–"
+    out = subprocess.run([sys.executable, "-m", "asp_jax.cli", "plot", str(long), str(short), "--table",
+                          "--at", "300,600"], capture_output=True, text=True, timeout=HANG_GUARD_S)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines() == table
+    bad = subprocess.run([sys.executable, "-m", "asp_jax.cli", "plot", str(long), "--table", "--at", "x"],
+                         capture_output=True, text=True, timeout=HANG_GUARD_S)
+    assert bad.returncode == 2 and "expected episode counts like 4000,10000" in bad.stderr
+    assert "Traceback" not in bad.stderr
 
 
 def test_duplicate_names_get_distinct_labels(tmp_path):

@@ -19,6 +19,7 @@ import pytest
 from asp_jax import config as C
 from asp_jax.sharding import seed_devices
 from tests._tiny import HANG_GUARD_S, TINY_ASP
+from tests._xla import TEST_XLA_FLAGS
 
 TINY = C.apply_overrides(TINY_ASP, {"name": "shard"})
 NUMERIC = ("eval_success", "train_success", "alice_ep_len", "td3_critic_loss", "td3_q", "ppo_loss")
@@ -27,7 +28,7 @@ NUMERIC = ("eval_success", "train_success", "alice_ep_len", "td3_critic_loss", "
 def _env(tmp_path: Path) -> dict:
     env = dict(os.environ)
     env["JAX_COMPILATION_CACHE_DIR"] = str(Path(__file__).parent.parent / ".jax_cache")
-    env.pop("XLA_FLAGS", None)
+    env["XLA_FLAGS"] = TEST_XLA_FLAGS  # not the parent's: each child sets its own device count
     return env
 
 

@@ -1,0 +1,10 @@
+"""XLA flags for the test processes (set by conftest.py before jax starts; passed on to the subprocesses).
+
+The tests compile dozens of tiny programs whose run time is milliseconds: LLVM's optimisation passes are
+most of their compile time, so the tests compile at XLA's backend optimisation level 0 (measured on the
+tiny ASP program, AMD EPYC, 2 cores: its init 55.6 s -> 4.4 s, its chunk 40.7 s -> 20.1 s). The program's
+operations and their semantics are the same; float results may differ in the last bit (instruction
+selection), and every comparison in the suite is between programs compiled the same way.
+"""
+
+TEST_XLA_FLAGS = "--xla_backend_optimization_level=0"
