@@ -179,6 +179,8 @@ class TrainConfig:
     eval_goals: int = _f(20, lo=1)
     checkpoint_every: int = _f(1, lo=0, doc="evaluations between checkpoints (0 = only at the end)")
     updates_ratio: float = _f(1.0, lo=0.0, doc="scales Bob's updates per iteration (thesis rate x B x ratio)")
+    goal_grid_cells: int = _f(5, lo=1, hi=20, doc="cells per axis of the grid of the goal-diversity metrics "
+                                                  "(goal_coverage, goal_entropy; asp_jax.diversity)")
     cpu_fusion_emitters: str = _f(
         "auto", choices=("auto", "enabled", "disabled"),
         doc="XLA CPU fusion emitters for the training program; auto = disabled for the UR3e with physics mjx "

@@ -25,6 +25,7 @@ Vectorisation semantics (SPEC §4):
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Any
 
 import jax
@@ -32,7 +33,7 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from asp_jax import curricula, replay
+from asp_jax import curricula, diversity, replay
 from asp_jax.agents import ppo, td3
 from asp_jax.config import Config
 from asp_jax.envs import make_from_config
@@ -101,6 +102,12 @@ class Program:
         if self.batch_sharding is None:
             return x
         return jax.tree.map(lambda a: jax.lax.with_sharding_constraint(a, self.batch_sharding), x)
+
+    @functools.cached_property
+    def goal_grid(self) -> diversity.GoalGrid:
+        """The grid of the goal-diversity metrics over the env's target goal space (eagerly, even in a trace)."""
+        with jax.ensure_compile_time_eval():
+            return diversity.goal_grid(self.env, self.cfg.train.goal_grid_cells)
 
     @property
     def teacher(self):
@@ -256,10 +263,13 @@ class Program:
         )
 
     def chunk(self, st: SeedState, seed: jax.Array) -> tuple[SeedState, dict]:
-        """``iterations_per_chunk`` iterations, then one evaluation. Metrics come back stacked [I, ...]."""
+        """``iterations_per_chunk`` iterations, then one evaluation. Metrics come back stacked [I, ...];
+        ``goals`` holds the diversity of the chunk's training goals (``asp_jax.diversity``)."""
         st, metrics = jax.lax.scan(self.iteration, st, None, length=self.iterations_per_chunk)
         ev = self.evaluate(st, seed, st.evaluations)
         st = st.replace(evaluations=st.evaluations + 1)
-        return st, {"iter": metrics, "eval": ev, "env_steps": st.env_steps,
+        goals = diversity.goal_metrics(self.goal_grid, metrics["goal"].reshape(-1, self.env.goal_dim),
+                                       metrics["success"].reshape(-1), metrics["from_alice"].reshape(-1))
+        return st, {"iter": metrics, "eval": ev, "goals": goals, "env_steps": st.env_steps,
                     "alice_env_steps": st.alice_env_steps, "episodes": st.iteration * self.num_envs}
 

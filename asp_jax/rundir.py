@@ -39,7 +39,7 @@ METRIC_COLUMNS = [
     "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
     "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss", "td3_actor_loss", "td3_q",
     "ppo_loss", "ppo_entropy", "eval_time_to_goal", "eval_final_distance", "alice_reward", "td3_updates",
-    "ppo_value_loss",
+    "ppo_value_loss", "goal_coverage", "goal_entropy", "alice_goal_success",
 ]
 INT_COLUMNS = ("seed", "episode", "env_steps", "alice_env_steps")
 # iteration metrics averaged over a chunk into a row (NaN where a curriculum has none)
@@ -152,6 +152,7 @@ def chunk_rows(out: dict, seeds: np.ndarray, wall: float) -> list[dict]:
             v = np.asarray(it[name][i], np.float64) if name in it else np.full(0, np.nan)
             v = v[np.isfinite(v)]
             row[name] = float(v.mean()) if v.size else math.nan
+        row |= {name: float(v[i]) for name, v in out.get("goals", {}).items()}
         rows.append(row)
     return rows
 

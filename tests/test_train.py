@@ -72,6 +72,20 @@ def test_every_curriculum_variant_runs(tmp_path, name):
             assert 1.0 <= w <= cfg.ppo.max_steps
     else:
         assert not cur["from_alice"].any()
+    # the goal-diversity columns, recomputed in NumPy from the chunk's curriculum file
+    grid = Program.build(cfg).goal_grid
+    for s, r in zip((0, 1), rows[2:], strict=True):
+        g, ok, mine = cur["goal"][s], cur["success"][s], cur["from_alice"][s]
+        cell = np.clip(np.floor((g - grid.lo) / (grid.hi - grid.lo) * grid.cells), 0, grid.cells - 1).astype(int)
+        flat = np.ravel_multi_index(tuple(cell.T), (grid.cells,) * g.shape[1])
+        counts = np.bincount(flat[grid.target[flat]], minlength=grid.target.size)
+        p = counts[counts > 0] / counts.sum()
+        assert float(r["goal_coverage"]) == pytest.approx((counts > 0).sum() / grid.target.sum())
+        assert float(r["goal_entropy"]) == pytest.approx(-(p * np.log(p)).sum(), abs=1e-6)
+        if mine.any():
+            assert float(r["alice_goal_success"]) == pytest.approx(ok[mine].mean())
+        else:
+            assert r["alice_goal_success"] == "nan"
 
 
 @pytest.mark.parametrize("name, relabels", [("random", False), ("her", True), ("asp_sparse_window_hindsight", True),
