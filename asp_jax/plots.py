@@ -8,6 +8,8 @@ layout from ``asp_jax.rundir``), never the trainer, so it works on finished, run
   Each curve is the mean over seeds of per-seed moving averages over 5 evaluations (centred; the
   thesis smooths over 5), the band ±1 std over seeds (population std, 0 for one seed), the raw
   per-evaluation mean drawn faintly behind.
+- the coverage of the target goal space by each evaluation period's training goals (``goal_coverage``,
+  ``asp_jax.diversity``) against Bob's env steps, for runs that logged it.
 - the curriculum (Figs 6.3, 7.3, 7.7): the goals Alice proposed, green where Bob reached them and red
   where he did not, in frames of 1000 episodes; 1-D goals as goal against episode, 2-D goals one panel
   per frame, 3-D goals a top (x-y) and a side (x-z) view per frame.
@@ -365,6 +367,9 @@ def plot_runs(run_dirs: list[Path], out_dir: Path, *, curriculum_seed: int = 0,
                       title="Alice's episode length (asymmetric self-play runs)",
                       ylabel="Alice's mean episode length (env steps)", extra="alice_window",
                       extra_label="Alice's time limit (window, mean over slots)"),
+        _curve_figure(runs, "goal_coverage", out_dir / "goal_coverage.png", x="env_steps", unit_interval=True,
+                      title="Coverage of the target goal space by Bob's training goals (each evaluation period)",
+                      ylabel="share of the grid's target cells holding a goal"),
     ]
     for r in runs:
         written.append(curriculum_figure(r, out_dir / f"curriculum_{_slug(r.label)}.png",

@@ -58,6 +58,7 @@ def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim:
                     "alice_window": 15 + 40 * p if asp else nan,
                     "td3_critic_loss": r.random(), "td3_actor_loss": -r.random(), "td3_q": -p,
                     "ppo_loss": r.random() if asp else nan, "ppo_entropy": r.random() if asp else nan,
+                    "goal_coverage": 0.2 + 0.6 * p if asp else nan,
                 }
                 w.writerow([row.get(c, nan) for c in columns])
     if write_curriculum:

@@ -47,7 +47,8 @@ def test_compare_two_runs_writes_readable_figures(tmp_path):
     out = plots.plot_runs([a, b], tmp_path / "fig")
     names = sorted(p.name for p in out)
     assert names == sorted(["eval_success_vs_episodes.png", "eval_success_vs_env_steps.png",
-                            "train_success.png", "alice_episode_length.png", "curriculum_asp_dw.png"])
+                            "train_success.png", "alice_episode_length.png", "goal_coverage.png",
+                            "curriculum_asp_dw.png"])
     for p in out:
         assert p.parent == tmp_path / "fig"
         _check_png(p)
@@ -57,6 +58,9 @@ def test_compare_two_runs_writes_readable_figures(tmp_path):
     # Alice's episode length: only the ASP run (colour of run 1), HER has no Alice
     assert _pixels(tmp_path / "fig" / "alice_episode_length.png", C0) > 500
     assert _pixels(tmp_path / "fig" / "alice_episode_length.png", C1) < 50
+    # goal coverage: only the run that logged it (the synthetic ASP run; HER's column is empty)
+    assert _pixels(tmp_path / "fig" / "goal_coverage.png", C0) > 500
+    assert _pixels(tmp_path / "fig" / "goal_coverage.png", C1) < 50
     cur = tmp_path / "fig" / "curriculum_asp_dw.png"
     green, red = _green_red(cur)
     assert green > 2000 and red > 300, (green, red)
