@@ -10,7 +10,7 @@ Sections (thesis names in brackets):
 - ``ppo``: Alice's learner [Tables 5.1, 6.1, 7.1]. Also the learner of single-task PPO runs.
 - ``td3``: Bob's learner [Tables 5.3, 6.1, 7.1, 7.2]. Also the learner of single-task TD3/DDPG runs.
 - ``curriculum``: how Bob's goals are chosen: ``random``, ``asp`` (Algorithms 1-3), ``her`` (§7.3.3),
-  or ``none`` for single-task envs such as Pendulum.
+  ``vds`` (value disagreement, not in the thesis), or ``none`` for single-task envs such as Pendulum.
 - ``train``: sizes of the compiled program, evaluation and checkpoint cadence.
 
 Static vs traced: integer sizes (hidden sizes, batch sizes, horizons, buffer capacity) fix array shapes
@@ -64,7 +64,7 @@ def _f(default, *, doc: str = "", lo=None, hi=None, lo_open=False, hi_open=False
 
 
 ENV_NAMES = ("pointmass", "ur3e", "pendulum")
-CURRICULA = ("none", "random", "asp", "her")
+CURRICULA = ("none", "random", "asp", "her", "vds")
 
 
 @dataclass(frozen=True)
@@ -144,6 +144,7 @@ class CurriculumConfig:
     random_init: bool = _f(False, doc="ASP episodes start from random initial states")
     random_goal_every: int = _f(0, lo=0, doc="every k-th episode Bob gets a random goal (0 = never)")
     num_alices: int = _f(1, lo=1, doc="several Alices take turns")
+    vds_candidates: int = _f(64, lo=1, doc="vds: target-space goals scored per slot by Bob's critic disagreement")
     her_strategy: str = _f("future", choices=("future", "final", "episode"))
     her_k: int = _f(4, lo=0, doc="relabelled goals per transition")
     hindsight: bool = _f(False, doc="HER relabelling (her_k, her_strategy) of Bob's minibatches under asp/random too"
@@ -316,6 +317,9 @@ def _cross_checks(cfg: Config, source: str) -> None:
             f"{source}: curriculum.hindsight = true needs a goal-conditioned curriculum and curriculum.her_k >= 1"
             f" (got name {c.name!r}, her_k {c.her_k})"
         )
+    if c.name == "vds" and cfg.td3.algo != "td3":
+        raise ConfigError(f"{source}: curriculum.name = 'vds' scores goals by the disagreement of TD3's twin "
+                          f"critics; td3.algo = {cfg.td3.algo!r} has one critic")
     if e.name == "pointmass" and e.reward != "sparse":
         raise ConfigError(f"{source}: env.reward = {e.reward!r}: the point mass has only the 'sparse' reward")
     steps = cfg.train.num_envs * cfg.ppo.max_steps

@@ -54,6 +54,8 @@ def test_overrides(tmp_path):
         ("env: {name: pendulum}\n", [], r"pendulum is not goal-conditioned"),
         ("td3: [1, 2]\n", [], r"td3 must be a mapping"),
         ("curriculum: {name: asp, hindsight: true, her_k: 0}\n", [], r"hindsight = true needs .* her_k 0"),
+        ("curriculum: {name: vds}\ntd3: {algo: ddpg}\n", [], r"vds' scores goals .* td3\.algo = 'ddpg' has one"),
+        ("curriculum: {name: vds, vds_candidates: 0}\n", [], r"curriculum\.vds_candidates = 0: must be >= 1"),
     ],
 )
 def test_validation_errors(tmp_path, text, overrides, expect):

@@ -195,3 +195,30 @@ def test_shared_trunk_alice_has_one_trunk_and_both_heads_train_it():
     assert float(jnp.abs(g_pi["trunk_0"]["kernel"]).sum()) > 0 and float(jnp.abs(g_vf["trunk_0"]["kernel"]).sum()) > 0
     sep = ppo.init(ppo.PPOSpec(obs_dim=3, action_dim=2, hidden=8), jax.random.PRNGKey(0)).params["params"]
     assert sorted(sep) == ["log_std", "pi", "vf"]
+
+
+def test_vds_draws_in_proportion_to_disagreement():
+    from asp_jax.curricula import vds
+
+    keys = jax.random.split(jax.random.PRNGKey(0), 4000)
+    picks = np.asarray(jax.vmap(lambda k: vds.choose(k, jnp.asarray([0.0, 0.0, 3.0, 1.0])))(keys))
+    assert set(np.unique(picks)) == {2, 3}  # candidates without disagreement are never drawn
+    assert np.mean(picks == 2) == pytest.approx(0.75, abs=0.03)
+    uniform = np.asarray(jax.vmap(lambda k: vds.choose(k, jnp.zeros(4)))(keys))
+    assert np.bincount(uniform, minlength=4) / len(keys) == pytest.approx(np.full(4, 0.25), abs=0.03)
+
+
+def test_vds_disagreement_is_the_std_of_the_twin_critics_at_bobs_action():
+    from asp_jax.agents import td3
+    from asp_jax.curricula import vds
+
+    spec = td3.TD3Spec(obs_dim=3, action_dim=2, hidden=8, layers=2, batch_size=4)
+    bob = td3.init(spec, jax.random.PRNGKey(1))
+    obs, goals = jnp.asarray([0.1, -0.2]), jax.random.uniform(jax.random.PRNGKey(2), (5, 1))
+    got = np.asarray(vds.disagreement(spec, bob, obs, goals))
+    for g, d in zip(np.asarray(goals), got, strict=True):  # one goal at a time, by hand
+        x = np.concatenate([np.asarray(obs), g])[None]
+        a = np.clip(np.asarray(spec.actor.apply(bob.actor_params, x)), -1, 1)
+        q1, q2 = np.asarray(spec.critic.apply(bob.critic_params, x, a))[:, 0]
+        assert d == pytest.approx(abs(q1 - q2) / 2, rel=1e-5, abs=1e-7)
+    assert got.std() > 0  # the initial critics disagree differently per goal

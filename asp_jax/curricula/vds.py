@@ -1,0 +1,52 @@
+"""Value-disagreement sampling (VDS; Zhang, Abbeel & Pinto 2020), a goal teacher of the literature to set
+against ASP (issue 20): Bob's goals are drawn where his critics disagree about the value.
+
+Each slot draws ``curriculum.vds_candidates`` goals from the target goal space and scores each by the
+disagreement of Bob's critic ensemble (TD3's twin critics) at his initial state and his own action,
+``std_i Q_i(s0 || g, mu(s0 || g))``; the slot's goal is drawn with probability proportional to the
+score (uniformly when every score is 0). The teacher has no learner: Bob's critics, trained anyway,
+carry the signal, so the goals move to the frontier of what Bob can reach as the critics learn.
+
+Its goals count as the teacher's (``from_alice``), so ``alice_goal_success`` is Bob's success on them.
+Bob's minibatches are as under random goals (relabelled with ``curriculum.hindsight``).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+from asp_jax.agents import td3
+from asp_jax.curricula import random_goals
+
+init, learn, minibatch = random_goals.init, random_goals.learn, random_goals.minibatch
+
+
+def disagreement(spec, bob, obs: jax.Array, goals: jax.Array) -> jax.Array:
+    """std over Bob's critics of Q_i(obs || g, mu(obs || g)) for each of the goals [N, goal_dim]: [N]."""
+    x = jnp.concatenate([jnp.broadcast_to(obs, goals.shape[:-1] + obs.shape[-1:]), goals], -1)
+    q = spec.critic.apply(bob.critic_params, x, td3.act(spec, bob, x))  # [num_critics, N]
+    return jnp.std(q, axis=0)
+
+
+def choose(key: jax.Array, score: jax.Array) -> jax.Array:
+    """An index drawn with probability proportional to ``score`` [N] (uniform when all are 0)."""
+    total = jnp.sum(score)
+    p = jnp.where(total > 0, score / jnp.where(total > 0, total, 1.0), 1.0 / score.shape[0])
+    return jax.random.choice(key, score.shape[0], p=p)
+
+
+def propose(prog, st, inits, random_goals, reset_keys, key):
+    env, B, n = prog.env, prog.num_envs, prog.cfg.curriculum.vds_candidates
+    s0 = jax.vmap(lambda k, q, g: env.reset(k, init=q, goal=g))(reset_keys, inits, random_goals)
+
+    def one(obs, k):
+        k_cand, k_pick = jax.random.split(k)
+        cand = jax.vmap(env.sample_goal)(jax.random.split(k_cand, n))
+        return cand[choose(k_pick, disagreement(prog.bob_spec, st.bob, obs, cand))]
+
+    goals = jax.vmap(one)(s0.obs, jax.random.split(key, B))
+    return goals, jnp.ones((B,), bool), None
+
+
+__all__ = ["choose", "disagreement", "init", "learn", "minibatch", "propose"]
