@@ -10,7 +10,8 @@ Sections (thesis names in brackets):
 - ``ppo``: Alice's learner [Tables 5.1, 6.1, 7.1]. Also the learner of single-task PPO runs.
 - ``td3``: Bob's learner [Tables 5.3, 6.1, 7.1, 7.2]. Also the learner of single-task TD3/DDPG runs.
 - ``curriculum``: how Bob's goals are chosen: ``random``, ``asp`` (Algorithms 1-3), ``her`` (§7.3.3),
-  ``vds`` (value disagreement, not in the thesis), or ``none`` for single-task envs such as Pendulum.
+  ``vds`` (value disagreement), ``mega`` (minimum density; both not in the thesis), or ``none`` for
+  single-task envs such as Pendulum.
 - ``train``: sizes of the compiled program, evaluation and checkpoint cadence.
 
 Static vs traced: integer sizes (hidden sizes, batch sizes, horizons, buffer capacity) fix array shapes
@@ -64,7 +65,7 @@ def _f(default, *, doc: str = "", lo=None, hi=None, lo_open=False, hi_open=False
 
 
 ENV_NAMES = ("pointmass", "ur3e", "pendulum")
-CURRICULA = ("none", "random", "asp", "her", "vds")
+CURRICULA = ("none", "random", "asp", "her", "vds", "mega")
 
 
 @dataclass(frozen=True)
@@ -145,6 +146,9 @@ class CurriculumConfig:
     random_goal_every: int = _f(0, lo=0, doc="every k-th episode Bob gets a random goal (0 = never)")
     num_alices: int = _f(1, lo=1, doc="several Alices take turns")
     vds_candidates: int = _f(64, lo=1, doc="vds: target-space goals scored per slot by Bob's critic disagreement")
+    mega_candidates: int = _f(64, lo=1, doc="mega: achieved goals from Bob's replay scored per slot by density")
+    mega_kde_samples: int = _f(256, lo=1, doc="mega: achieved goals of the density estimate per slot")
+    mega_bandwidth: float = _f(0.1, lo=0.0, lo_open=True, doc="mega: Gaussian kernel width, in goal units")
     her_strategy: str = _f("future", choices=("future", "final", "episode"))
     her_k: int = _f(4, lo=0, doc="relabelled goals per transition")
     hindsight: bool = _f(False, doc="HER relabelling (her_k, her_strategy) of Bob's minibatches under asp/random too"

@@ -56,6 +56,7 @@ def test_overrides(tmp_path):
         ("curriculum: {name: asp, hindsight: true, her_k: 0}\n", [], r"hindsight = true needs .* her_k 0"),
         ("curriculum: {name: vds}\ntd3: {algo: ddpg}\n", [], r"vds' scores goals .* td3\.algo = 'ddpg' has one"),
         ("curriculum: {name: vds, vds_candidates: 0}\n", [], r"curriculum\.vds_candidates = 0: must be >= 1"),
+        ("curriculum: {name: mega, mega_bandwidth: 0}\n", [], r"curriculum\.mega_bandwidth = 0\.0: must be > 0"),
     ],
 )
 def test_validation_errors(tmp_path, text, overrides, expect):

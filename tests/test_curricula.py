@@ -222,3 +222,32 @@ def test_vds_disagreement_is_the_std_of_the_twin_critics_at_bobs_action():
         q1, q2 = np.asarray(spec.critic.apply(bob.critic_params, x, a))[:, 0]
         assert d == pytest.approx(abs(q1 - q2) / 2, rel=1e-5, abs=1e-7)
     assert got.std() > 0  # the initial critics disagree differently per goal
+
+
+def test_mega_log_density_by_hand():
+    from asp_jax.curricula import mega
+
+    sample = jnp.asarray([[0.0], [1.0]])
+    got = np.asarray(mega.log_density(jnp.asarray([[0.0], [0.5]]), sample, 0.5))
+    # at 0: exp(0) + exp(-0.5 * 1 / 0.25); at 0.5: 2 exp(-0.5 * 0.25 / 0.25)
+    np.testing.assert_allclose(got, [np.log(1 + np.exp(-2.0)), np.log(2 * np.exp(-0.5))], rtol=1e-6)
+
+
+def test_mega_proposes_the_rarest_achieved_goal_and_random_goals_before_any_data():
+    from types import SimpleNamespace
+
+    from asp_jax.curricula import mega
+
+    cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1)
+    prog = SimpleNamespace(cfg=SimpleNamespace(curriculum=cur), num_envs=3)
+    example = {"achieved_next": jnp.zeros(1)}
+    empty = replay.init(16, example, check=False)
+    # nine achieved goals near 0, one alone at 1: every slot proposes the lone one
+    rows = {"achieved_next": jnp.asarray([[0.0], [0.01], [-0.01], [0.02], [0.0], [0.03], [-0.02], [0.01], [0.0],
+                                          [1.0]])}
+    full = replay.add(empty, rows, jnp.ones(10, bool))
+    fallback = jnp.asarray([[0.5], [0.6], [0.7]])
+    for buf, want in ((full, [[1.0]] * 3), (empty, fallback)):
+        goals, mine, _ = mega.propose(prog, SimpleNamespace(buffer=buf), None, fallback, None, jax.random.PRNGKey(0))
+        np.testing.assert_allclose(np.asarray(goals), want)
+        assert np.asarray(mine).all()

@@ -27,6 +27,7 @@ VARIANTS = {
     "random": {"curriculum.name": "random"},
     "her": {"curriculum.name": "her", "curriculum.her_k": 4},
     "vds": {"curriculum.name": "vds", "curriculum.vds_candidates": 6},
+    "mega": {"curriculum.name": "mega", "curriculum.mega_candidates": 5, "curriculum.mega_kde_samples": 7},
     "asp_time_bc_randinit_randgoal_2alices": {
         "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.behaviour_cloning": True,
         "curriculum.random_init": True, "curriculum.random_goal_every": 2, "curriculum.num_alices": 2,
@@ -71,7 +72,7 @@ def test_every_curriculum_variant_runs(tmp_path, name):
         if cfg.curriculum.dynamic_window:
             w = float(rows[-1]["alice_window"])
             assert 1.0 <= w <= cfg.ppo.max_steps
-    elif cfg.curriculum.name == "vds":
+    elif cfg.curriculum.name in ("vds", "mega"):
         assert cur["from_alice"].all()  # the teacher's goals
     else:
         assert not cur["from_alice"].any()

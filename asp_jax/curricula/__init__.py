@@ -6,6 +6,7 @@ loop (``asp_jax.program.Program.iteration``, Algorithm 1) calls without branchin
 - ``asp``: asymmetric self-play, Alice proposes by reaching (``asp``, Algorithms 1-2, §6.2-6.4).
 - ``her``: random goals with hindsight relabelling of Bob's minibatches (``her``, §7.3.3).
 - ``vds``: goals where Bob's critics disagree (``vds``; Zhang et al. 2020, not in the thesis).
+- ``mega``: Bob's rarest achieved goals (``mega``; after Pitis et al. 2020, not in the thesis).
 
 A new teacher is one new module with those four functions and one line in ``TEACHERS``.
 """
@@ -14,7 +15,7 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-from asp_jax.curricula import asp, her, random_goals, vds
+from asp_jax.curricula import asp, her, mega, random_goals, vds
 
 TEACHERS = {
     "random": random_goals,
@@ -22,6 +23,7 @@ TEACHERS = {
     "her": SimpleNamespace(init=random_goals.init, propose=random_goals.propose, learn=random_goals.learn,
                            minibatch=her.minibatch),
     "vds": vds,
+    "mega": mega,
 }
 
 

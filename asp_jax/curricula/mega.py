@@ -1,0 +1,47 @@
+"""Minimum-density goals, in the spirit of MEGA (Pitis et al. 2020), a goal teacher of the literature to
+set against ASP (issue 20): Bob's goals are goals he has already achieved where those are rarest.
+
+Each slot draws ``curriculum.mega_candidates`` achieved goals from Bob's replay (``achieved_next`` of
+uniformly drawn rows) and ``curriculum.mega_kde_samples`` more as the density sample, and proposes the
+candidate of lowest density under a Gaussian kernel density estimate of the sample (bandwidth
+``curriculum.mega_bandwidth``, in goal units): the sparse edge of what Bob reaches, so the frontier
+moves outwards. Left out from MEGA: its cutoff of candidates by Bob's value (achievability), and its
+density model's refits (the sample is fresh every iteration). Until the replay holds a transition the
+goals are random.
+
+Its goals count as the teacher's (``from_alice``). Bob's minibatches are as under random goals
+(relabelled with ``curriculum.hindsight``).
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+from asp_jax import replay
+from asp_jax.curricula import random_goals
+
+init, learn, minibatch = random_goals.init, random_goals.learn, random_goals.minibatch
+
+
+def log_density(points: jax.Array, sample: jax.Array, bandwidth: float) -> jax.Array:
+    """log of the Gaussian KDE of ``sample`` [M, d] at ``points`` [N, d], up to a constant: [N]."""
+    d2 = jnp.sum((points[:, None, :] - sample[None, :, :]) ** 2, -1)
+    return jax.scipy.special.logsumexp(-0.5 * d2 / bandwidth**2, axis=1)
+
+
+def propose(prog, st, inits, random_goals, reset_keys, key):
+    cur, B = prog.cfg.curriculum, prog.num_envs
+
+    def one(k, fallback):
+        k_cand, k_kde = jax.random.split(k)
+        cand = replay.gather(st.buffer, replay.sample_indices(st.buffer, k_cand, cur.mega_candidates))
+        sample = replay.gather(st.buffer, replay.sample_indices(st.buffer, k_kde, cur.mega_kde_samples))
+        dens = log_density(cand["achieved_next"], sample["achieved_next"], cur.mega_bandwidth)
+        return jnp.where(st.buffer.size > 0, cand["achieved_next"][jnp.argmin(dens)], fallback)
+
+    goals = jax.vmap(one)(jax.random.split(key, B), random_goals)
+    return goals, jnp.ones((B,), bool), None
+
+
+__all__ = ["init", "learn", "log_density", "minibatch", "propose"]
