@@ -140,6 +140,10 @@ class CurriculumConfig:
     name: str = _f("random", choices=CURRICULA)
     alice_reward: str = _f("time", choices=("time", "time_bounded", "sparse"), doc="Alice's reward (§6.2)")
     stop_threshold: float = _f(0.2, lo=0.0, doc="STOP when ||a||_2 / action_dim < threshold (time rewards)")
+    stop: str = _f("norm", choices=("norm", "head"), doc="Alice's STOP: a small action norm (eq. 6.5), or a "
+                                                      "separate output of her policy (head; thesis §8)")
+    stop_head_at: float = _f(2.0, doc="stop: head: STOP where Alice's STOP output exceeds this (her policy starts "
+                                      "at mean 0, std 1: 2.3 % per step)")
     dynamic_window: bool = _f(False, doc="eq. 6.2: Alice's limit +1 after Bob succeeds, -1 after he fails")
     behaviour_cloning: bool = _f(False, doc="relabel Alice's trajectory with g into Bob's buffer if Bob failed")
     random_init: bool = _f(False, doc="ASP episodes start from random initial states")

@@ -118,7 +118,8 @@ class Program:
     def build(cls, cfg: Config) -> Program:
         env = make_from_config(cfg.env)
         bob = td3.from_config(cfg.td3, env.obs_dim + env.goal_dim, env.action_dim)
-        alice = ppo.from_config(cfg.ppo, 2 * env.obs_dim, env.action_dim) if cfg.curriculum.name == "asp" else None
+        alice_actions = env.action_dim + (cfg.curriculum.stop == "head")  # the STOP head: one more output
+        alice = ppo.from_config(cfg.ppo, 2 * env.obs_dim, alice_actions) if cfg.curriculum.name == "asp" else None
         return cls(cfg, env, bob, alice)
 
     # -- sizes ------------------------------------------------------------------------------------

@@ -251,3 +251,21 @@ def test_mega_proposes_the_rarest_achieved_goal_and_random_goals_before_any_data
         goals, mine, _ = mega.propose(prog, SimpleNamespace(buffer=buf), None, fallback, None, jax.random.PRNGKey(0))
         np.testing.assert_allclose(np.asarray(goals), want)
         assert np.asarray(mine).all()
+
+
+def test_alice_stop_head_is_a_separate_output():
+    """With the STOP head the last action dimension decides STOP (above 2.0) and the env gets the rest: a
+    small move does not stop her, a large STOP output does, whatever the move."""
+    env = envs.make("pointmass", dim=1)
+    s0 = env.reset(jax.random.PRNGKey(0), goal=jnp.zeros(1))
+    seq = jnp.array([[0.1, 0.0], [1.0, 1.9], [1.0, 2.5], [1.0, 0.0]])  # [move, STOP output]
+
+    def act(obs_in, key):
+        t = jnp.round(obs_in[0] / 0.005).astype(jnp.int32)  # 0, 1 (after 0.005), 11 (after +0.05)
+        return seq[jnp.where(t == 0, 0, jnp.where(t == 1, 1, 2))], jnp.zeros(()), jnp.zeros(())
+
+    traj, t_a, g = asp.alice_episode(env, act, s0, 4, jnp.int32(4), True, 0.2, jax.random.PRNGKey(1), stop_head=2.0)
+    np.testing.assert_array_equal(traj.moved, [1, 1, 0, 0])  # the norm rule would have stopped at step 0
+    np.testing.assert_array_equal(traj.mask, [1, 1, 1, 0])
+    np.testing.assert_allclose(g, [0.055], atol=1e-6)
+    assert traj.action.shape == (4, 2) and traj.env_action.shape == (4, 1)  # PPO sees the STOP output too

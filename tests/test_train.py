@@ -36,7 +36,8 @@ VARIANTS = {
                                     "curriculum.dynamic_window": True, "curriculum.hindsight": True,
                                     "ppo.num_minibatches": 2},
     "asp_time_bounded_steps": {"curriculum.name": "asp", "curriculum.alice_reward": "time_bounded",
-                               "td3.train_freq": 1, "td3.train_freq_unit": "step", "env.dim": 2},
+                               "td3.train_freq": 1, "td3.train_freq_unit": "step", "env.dim": 2,
+                               "curriculum.stop": "head"},
     # the thesis-faithful choices together (issue 18)
     "asp_faithful_window_bc_randgoal": {
         "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.dynamic_window": True,

@@ -5,7 +5,10 @@ Thesis Algorithms 1-2, §6.2-6.4 (eqs. 6.1-6.5), SPEC §3.
 Alice acts from ``s0`` on ``s || s0`` until STOP or her time limit. Choices made here, where the thesis
 leaves room:
 - STOP (eq. 6.5) is ``||a||_2 / action_dim < threshold`` on the clipped action, used with the time
-  rewards only; with the sparse reward Alice always plays her full (window-limited) episode.
+  rewards only; with the sparse reward Alice always plays her full (window-limited) episode. With
+  ``curriculum.stop: head`` (the thesis's §8 proposal, not in its experiments) STOP is a separate output
+  instead: one more action dimension of Alice's Gaussian policy, trained by the same PPO loss, whose
+  sample above ``curriculum.stop_head_at`` is STOP; the env gets the other dimensions.
 - The STOP decision is a step of Alice's trajectory (it carries her reward, so she can learn when to
   stop) but is not executed in the env. ``t_A`` counts executed moves, as in Algorithm 2.
 - Alice's reward sits at her last decision; that step is terminal (no bootstrap).
@@ -68,10 +71,13 @@ def alice_episode(
     use_stop: bool,
     stop_threshold: float | jax.Array,
     key: jax.Array,
+    stop_head: float | None = None,
 ) -> tuple[AliceTrajectory, jax.Array, jax.Array]:
     """One episode of Alice. ``act(obs_in, key) -> (action, log_prob, value)``.
 
-    ``window`` (traced, <= horizon) is her current time limit (dynamic windowing, eq. 6.2).
+    ``window`` (traced, <= horizon) is her current time limit (dynamic windowing, eq. 6.2). With
+    ``stop_head`` the policy's last action dimension is the STOP output (STOP where it exceeds
+    ``stop_head``) and the others are the move; else STOP is the action norm (eq. 6.5).
     Returns the trajectory, ``t_A`` and the goal ``g`` = achieved goal of her last state.
     """
     obs0 = state0.obs
@@ -81,9 +87,10 @@ def alice_episode(
         t, k = inp
         obs_in = jnp.concatenate([s.obs, obs0])
         a, logp, v = act(obs_in, k)
-        a_env = jnp.clip(a, -1.0, 1.0)
+        a_env = jnp.clip(a if stop_head is None else a[:-1], -1.0, 1.0)
         decide = alive & (t < window)
-        stop = decide & use_stop & is_stop(a_env, stop_threshold)
+        signal = is_stop(a_env, stop_threshold) if stop_head is None else a[-1] > stop_head
+        stop = decide & use_stop & signal
         move = decide & ~stop
         s1 = env.step(s, a_env)
         step = AliceTrajectory(
@@ -184,6 +191,11 @@ def init(prog, key: jax.Array):
     return jax.vmap(lambda k: ppo.init(prog.alice_spec, k))(keys)
 
 
+def stop_head_at(cur) -> float | None:
+    """``curriculum.stop_head_at`` with ``curriculum.stop: head`` (Alice has one more action output), else None."""
+    return cur.stop_head_at if cur.stop == "head" else None
+
+
 def propose(prog, st, inits, random_goals, reset_keys, key):
     """Algorithm 2 in every slot from the slot's s0; returns Alice's goals (random ones where due)."""
     cfg, env, B = prog.cfg, prog.env, prog.num_envs
@@ -195,7 +207,8 @@ def propose(prog, st, inits, random_goals, reset_keys, key):
     window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
     use_stop = cur.alice_reward in ("time", "time_bounded")
     traj_a, t_a, g_alice = jax.vmap(
-        lambda s, w, k: alice_episode(env, act_a, s, cfg.ppo.max_steps, w, use_stop, cur.stop_threshold, k)
+        lambda s, w, k: alice_episode(env, act_a, s, cfg.ppo.max_steps, w, use_stop, cur.stop_threshold, k,
+                                      stop_head=stop_head_at(cur))
     )(s0, window, jax.random.split(key, B))
     episode = st.iteration * B + jnp.arange(B) + 1  # per seed, from 1
     if cur.random_goal_every > 0:
