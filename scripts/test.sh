@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The test suite, in one process; tests compile at XLA's backend optimisation level 0 (tests/_xla.py). With an
-# empty compilation cache on 2 AMD EPYC cores, 2026-12-17: 28 min wall / 22 min CPU while a 5-seed training run
-# shared the cores, against 36 min wall / 67 min CPU for two pytest-xdist workers at the default level (JAX
-# already uses both cores, so xdist does not pay). Extra arguments go to pytest.
+# empty compilation cache on 2 idle AMD EPYC cores, 2026-12-17: 17 min 42 s wall / 20 min CPU (277 passed), against
+# 36 min wall / 67 min CPU for two pytest-xdist workers at the default level (JAX already uses both cores, so
+# xdist does not pay). Extra arguments go to pytest.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x .venv/bin/python ] && . .venv/bin/activate
