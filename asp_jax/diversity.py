@@ -43,10 +43,7 @@ def cell_index(grid: GoalGrid, goals: jax.Array) -> tuple[jax.Array, jax.Array]:
     x = (goals - grid.lo) / (grid.hi - grid.lo) * grid.cells
     idx = jnp.floor(x).astype(jnp.int32)
     inside = jnp.all((idx >= 0) & (idx < grid.cells), axis=-1)
-    idx = jnp.clip(idx, 0, grid.cells - 1)
-    flat = jnp.zeros(idx.shape[:-1], jnp.int32)
-    for a in range(idx.shape[-1]):
-        flat = flat * grid.cells + idx[..., a]
+    flat = jnp.ravel_multi_index(tuple(jnp.moveaxis(idx, -1, 0)), (grid.cells,) * idx.shape[-1], mode="clip")
     return jnp.where(inside, flat, 0), inside
 
 
