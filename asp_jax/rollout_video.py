@@ -41,10 +41,8 @@ def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, 
         if alice is not None:
             s0 = env.reset(k_alice, init=home, goal=jnp.zeros(env.goal_dim))
             act_a = lambda o, kk: ppo.act(prog.alice_spec, alice, o, kk)
-            use_stop = cfg.curriculum.alice_reward in ("time", "time_bounded")
             traj_a, _, goal = asp.alice_episode(env, act_a, s0, cfg.ppo.max_steps, jnp.int32(cfg.ppo.max_steps),
-                                                use_stop, cfg.curriculum.stop_threshold, k_alice,
-                                                stop_head=asp.stop_head_at(cfg.curriculum))
+                                                key=k_alice, **asp.stop_rule(cfg.curriculum))
             alice_obs, alice_mask = traj_a.env_next_obs, traj_a.moved
         s = env.reset(k_bob, init=home, goal=goal)
         traj_b, res, _ = bob_episode(env, lambda o, _k: td3.act(prog.bob_spec, bob, o), s, goal, cfg.td3.max_steps,

@@ -191,9 +191,11 @@ def init(prog, key: jax.Array):
     return jax.vmap(lambda k: ppo.init(prog.alice_spec, k))(keys)
 
 
-def stop_head_at(cur) -> float | None:
-    """``curriculum.stop_head_at`` with ``curriculum.stop: head`` (Alice has one more action output), else None."""
-    return cur.stop_head_at if cur.stop == "head" else None
+def stop_rule(cur) -> dict:
+    """``alice_episode``'s STOP arguments from the curriculum config: STOP only with the time rewards, by the
+    action norm or, with ``curriculum.stop: head``, by her extra output."""
+    return {"use_stop": cur.alice_reward in ("time", "time_bounded"), "stop_threshold": cur.stop_threshold,
+            "stop_head": cur.stop_head_at if cur.stop == "head" else None}
 
 
 def propose(prog, st, inits, random_goals, reset_keys, key):
@@ -205,10 +207,8 @@ def propose(prog, st, inits, random_goals, reset_keys, key):
     s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
     act_a = lambda o, k: ppo.act(prog.alice_spec, alice, o, k)
     window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
-    use_stop = cur.alice_reward in ("time", "time_bounded")
     traj_a, t_a, g_alice = jax.vmap(
-        lambda s, w, k: alice_episode(env, act_a, s, cfg.ppo.max_steps, w, use_stop, cur.stop_threshold, k,
-                                      stop_head=stop_head_at(cur))
+        lambda s, w, k: alice_episode(env, act_a, s, cfg.ppo.max_steps, w, key=k, **stop_rule(cur))
     )(s0, window, jax.random.split(key, B))
     episode = st.iteration * B + jnp.arange(B) + 1  # per seed, from 1
     if cur.random_goal_every > 0:
