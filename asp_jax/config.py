@@ -133,6 +133,20 @@ class TD3Config:
     max_grad_norm: float = _f(0.0, lo=0.0, doc="global gradient-norm clip (0 = off; Table 5.2 DDPG: 1.0)")
     action_l2: float = _f(0.0, lo=0.0, doc="actor loss + action_l2 x mean(a^2), policy units (HER's action "
                                           "penalty, Andrychowicz et al. 2017; 0 = off, the thesis)")
+    per_alpha: float = _f(0.0, lo=0.0, hi=1.0, doc="prioritized replay: P(i) ~ (|TD error| + per_eps)^per_alpha "
+                                                   "(Schaul et al. 2016 use 0.6; 0 with per_recent 0 = uniform)")
+    per_beta: float = _f(0.4, lo=0.0, hi=1.0, doc="prioritized replay: importance weights (N P(i))^-per_beta")
+    per_eps: float = _f(1e-6, lo=0.0, lo_open=True, doc="prioritized replay: added to |TD error|")
+    per_recent: float = _f(0.0, lo=0.0, hi=1.0, doc="share of each minibatch drawn uniformly from the "
+                                                    "per_recent_window newest transitions (the thesis's recency bias)")
+    per_recent_window: int = _f(10_000, lo=1, doc="prioritized replay: transitions counted as recent")
+    bc_coef: float = _f(0.0, lo=0.0, doc="imitation loss weight on the demonstration rows (curriculum.demo_buffer; "
+                                         "Nair et al. 2018); 0 = the demos train the critic only")
+    q_filter: bool = _f(True, doc="imitation loss only where Q(s, a_demo) > Q(s, mu(s)) (Nair et al.'s Q-filter)")
+
+    @property
+    def prioritized(self) -> bool:
+        return self.per_alpha > 0 or self.per_recent > 0
 
 
 @dataclass(frozen=True)
@@ -146,9 +160,19 @@ class CurriculumConfig:
                                       "at mean 0, std 1: 2.3 % per step)")
     dynamic_window: bool = _f(False, doc="eq. 6.2: Alice's limit +1 after Bob succeeds, -1 after he fails")
     behaviour_cloning: bool = _f(False, doc="relabel Alice's trajectory with g into Bob's buffer if Bob failed")
+    demo_buffer: bool = _f(False, doc="asp: Alice's relabelled trajectories (as behaviour_cloning) go to a "
+                                      "separate demonstration buffer of Bob instead (thesis §7.4; Nair et al. 2018)")
+    demo_buffer_size: int = _f(100_000, lo=1, doc="demo_buffer: capacity in transitions per seed")
+    demo_batch: int = _f(8, lo=1, doc="demo_buffer: rows of each of Bob's minibatches from it (of td3.batch_size)")
     random_init: bool = _f(False, doc="ASP episodes start from random initial states")
     random_goal_every: int = _f(0, lo=0, doc="every k-th episode Bob gets a random goal (0 = never)")
-    num_alices: int = _f(1, lo=1, doc="several Alices take turns")
+    num_alices: int = _f(1, lo=1, doc="several Alices (see alices)")
+    alices: str = _f("turns", choices=("turns", "svpg"),
+                     doc="several Alices take turns, one playing all slots of an iteration (§6.5), or all play "
+                         "(num_envs / num_alices slots each) and update together by Stein variational policy "
+                         "gradient, kept apart by its kernel (svpg; the thesis's §7.4 proposal, Liu et al. 2017)")
+    svpg_temperature: float = _f(1.0, lo=0.0, lo_open=True,
+                                 doc="svpg: alpha, the PPO gradients are divided by it (larger: more repulsion)")
     vds_candidates: int = _f(64, lo=1, doc="vds: target-space goals scored per slot by Bob's critic disagreement")
     mega_candidates: int = _f(64, lo=1, doc="mega: achieved goals from Bob's replay scored per slot by density")
     mega_kde_samples: int = _f(256, lo=1, doc="mega: achieved goals of the density estimate per slot")
@@ -328,6 +352,24 @@ def _cross_checks(cfg: Config, source: str) -> None:
     if c.name == "vds" and cfg.td3.algo != "td3":
         raise ConfigError(f"{source}: curriculum.name = 'vds' scores goals by the disagreement of TD3's twin "
                           f"critics; td3.algo = {cfg.td3.algo!r} has one critic")
+    if c.demo_buffer and (c.name != "asp" or c.behaviour_cloning or c.demo_batch >= cfg.td3.batch_size):
+        raise ConfigError(
+            f"{source}: curriculum.demo_buffer = true needs curriculum.name 'asp' (got {c.name!r}), "
+            f"behaviour_cloning false (got {c.behaviour_cloning}) and demo_batch < td3.batch_size "
+            f"(got {c.demo_batch} >= {cfg.td3.batch_size})"
+        )
+    if c.alices == "svpg" and (c.name != "asp" or c.num_alices < 2 or cfg.train.num_envs % c.num_alices
+                               or c.alice_updates != "iteration"
+                               or (cfg.train.num_envs // c.num_alices * cfg.ppo.max_steps) % cfg.ppo.num_minibatches):
+        raise ConfigError(
+            f"{source}: curriculum.alices = 'svpg' needs curriculum.name 'asp' (got {c.name!r}), num_alices >= 2 "
+            f"dividing train.num_envs (got {c.num_alices} and {cfg.train.num_envs}), alice_updates 'iteration' "
+            f"(got {c.alice_updates!r}) and ppo.num_minibatches ({cfg.ppo.num_minibatches}) dividing each Alice's "
+            f"padded steps (num_envs / num_alices x ppo.max_steps)"
+        )
+    if cfg.td3.bc_coef > 0 and not c.demo_buffer:
+        raise ConfigError(f"{source}: td3.bc_coef = {cfg.td3.bc_coef}: the imitation loss needs "
+                          f"curriculum.demo_buffer = true")
     if e.name == "pointmass" and e.reward != "sparse":
         raise ConfigError(f"{source}: env.reward = {e.reward!r}: the point mass has only the 'sparse' reward")
     steps = cfg.train.num_envs * cfg.ppo.max_steps

@@ -53,6 +53,7 @@ class SeedState:
     alice_env_steps: jax.Array  # int32
     evaluations: jax.Array  # int32, evaluations done
     train_freq: jax.Array  # float32, td3.train_freq (traced, so a sweep can vmap over it)
+    demo: Any = None  # replay.ReplayState of Alice's demonstrations (curriculum.demo_buffer), or None
 
 
 def bob_example(env) -> dict:
@@ -79,10 +80,11 @@ def bob_rows(traj, res, goals: jax.Array) -> dict:
 
 
 def to_td3_batch(rows: dict) -> td3.Transition:
-    """Bob's input is s || g."""
+    """Bob's input is s || g; ``weight`` and ``demo`` pass through where the minibatch has them."""
     return td3.Transition(
         obs=jnp.concatenate([rows["obs"], rows["goal"]], -1), action=rows["action"], reward=rows["reward"],
         next_obs=jnp.concatenate([rows["next_obs"], rows["goal"]], -1), terminal=rows["terminal"],
+        weight=rows.get("weight"), demo=rows.get("demo"),
     )
 
 
@@ -136,7 +138,11 @@ class Program:
         return -(-self.cfg.train.episodes // self.cfg.train.eval_every)
 
     def buffer_bytes(self) -> int:
-        return replay.memory_bytes(self.cfg.td3.buffer_size, bob_example(self.env))
+        """Bytes of one seed's replay (with its sum tree of priorities) and demonstration buffer."""
+        t, cur = self.cfg.td3, self.cfg.curriculum
+        tree = 4 * 2 ** (int(np.ceil(np.log2(t.buffer_size))) + 1) if t.prioritized else 0
+        demo = replay.memory_bytes(cur.demo_buffer_size, bob_example(self.env)) if cur.demo_buffer else 0
+        return replay.memory_bytes(t.buffer_size, bob_example(self.env)) + tree + demo
 
     # -- init -------------------------------------------------------------------------------------
     def init(self, seed: jax.Array) -> SeedState:
@@ -148,7 +154,10 @@ class Program:
             key=key,
             bob=td3.init(self.bob_spec, k_bob),
             alice=alice,
-            buffer=replay.init(self.cfg.td3.buffer_size, bob_example(self.env), check=False),
+            buffer=replay.init(self.cfg.td3.buffer_size, bob_example(self.env), check=False,
+                               prioritized=self.cfg.td3.prioritized),
+            demo=replay.init(self.cfg.curriculum.demo_buffer_size, bob_example(self.env), check=False)
+            if self.cfg.curriculum.demo_buffer else None,
             window=jnp.full((self.num_envs,), self.cfg.ppo.max_steps, jnp.int32),
             iteration=zero, env_steps=zero, alice_env_steps=zero, evaluations=zero,
             train_freq=jnp.asarray(self.cfg.td3.train_freq, jnp.float32),
@@ -188,7 +197,7 @@ class Program:
         st, buffer, metrics = teacher.learn(self, st, record, from_alice, res_b, buffer, k_ppo)
 
         # BOB LEARNS FROM HIS REPLAY (minibatches from the teacher: HER relabels)
-        bob, m_td3 = self._bob_updates(st.bob, buffer, k_upd, bob_steps, st.train_freq)
+        bob, buffer, m_td3 = self._bob_updates(st.bob, buffer, st.demo, k_upd, bob_steps, st.train_freq)
         metrics |= {
             "train_success": jnp.mean(res_b.success.astype(jnp.float32)),
             "bob_ep_len": jnp.mean(res_b.length.astype(jnp.float32)),
@@ -215,46 +224,92 @@ class Program:
         n = int(np.round(np.float32(t.train_freq) * np.float32(self.cfg.train.updates_ratio) * np.int32(self.num_envs)))
         return n if n % self.bob_spec.policy_delay == 0 else None
 
-    def _sample(self, buffer, key: jax.Array) -> dict:
-        return self.teacher.minibatch(self, buffer, key)
+    def _sample(self, buffer, demo, key: jax.Array) -> tuple[dict, jax.Array]:
+        """Bob's minibatch of one update and the replay rows it drew: rows of his replay drawn uniformly or by
+        priority (with their importance weights, ``replay.sample_prioritized``), made a minibatch by the
+        teacher (HER relabels), and with a demonstration buffer its ``demo_batch`` rows last (rows of his
+        replay while it is empty)."""
+        t, cur = self.cfg.td3, self.cfg.curriculum
+        n = self.bob_spec.batch_size - (cur.demo_batch if demo is not None else 0)
+        k_idx, k_rows, k_demo, k_fill = jax.random.split(key, 4)
+        if buffer.priority is None:
+            idx, weight = replay.sample_indices(buffer, k_idx, n), None
+        else:
+            idx, weight = replay.sample_prioritized(buffer, k_idx, n, t.per_beta, t.per_recent, t.per_recent_window)
+        rows = self.teacher.minibatch(self, buffer, idx, k_rows)
+        if weight is not None:
+            rows = rows | {"weight": weight}
+        if demo is None:
+            return rows, idx
+        m = cur.demo_batch
+        has = demo.size > 0
+        demo_rows = jax.tree.map(lambda a, b: jnp.where(has, a, b), replay.sample(demo, k_demo, m),
+                                 replay.sample(buffer, k_fill, m))
+        demo_rows |= {"demo": jnp.broadcast_to(has, (m,))}
+        rows = rows | {"demo": jnp.zeros((n,), bool)}
+        if weight is not None:
+            demo_rows["weight"] = jnp.ones((m,), jnp.float32)
+        return {k: jnp.concatenate([rows[k], demo_rows[k]]) for k in demo_rows}, idx
 
-    def _bob_updates(self, bob, buffer, key: jax.Array, bob_steps: jax.Array,
-                     train_freq: jax.Array) -> tuple[Any, dict]:
-        """Update i of an iteration samples with ``fold_in(key, i)`` in both loops, so they train alike."""
+    def _bob_updates(self, bob, buffer, demo, key: jax.Array, bob_steps: jax.Array,
+                     train_freq: jax.Array) -> tuple[Any, Any, dict]:
+        """Update i of an iteration samples with ``fold_in(key, i)`` in both loops, so they train alike. With
+        prioritized replay each update writes its rows' TD errors as their new priorities (a block of
+        ``update_block``: after the block), so the buffer comes back with its new priorities."""
         ready = buffer.size >= max(self.bob_spec.batch_size, self.cfg.td3.learning_starts)
         sample = lambda i: jax.random.split(jax.random.fold_in(key, i))
-        batch = lambda k: to_td3_batch(self._sample(buffer, k))
         zeros = {k: jnp.float32(0.0) for k in ("critic_loss", "q_mean", "actor_loss", "actor_updated")}
+        if demo is not None:
+            zeros |= {"bc_loss": jnp.float32(0.0), "q_filter_kept": jnp.float32(0.0)}
         add = lambda acc, m: {k: acc[k] + m[k] for k in acc}
         n_static, d = self.static_updates, self.bob_spec.policy_delay
+        t = self.cfg.td3
+
+        # the loops carry only the priorities (None without prioritized replay), not the replay's rows
+        with_tree = lambda tree: buffer.replace(priority=tree)
+
+        def reprioritize(tree, idx, td_abs):
+            if tree is None:
+                return None
+            n = idx.shape[-1]  # the replay's rows come first in a minibatch, any demo rows after them
+            buf = replay.set_priorities(with_tree(tree), idx.reshape(-1), td_abs[..., :n].reshape(-1),
+                                        t.per_alpha, t.per_eps)
+            return buf.priority
 
         if n_static is not None:
             def block(j, carry):
-                bob, acc = carry
+                bob, acc, tree = carry
                 keys = [sample(j * d + r) for r in range(d)]
-                bob, m = td3.update_block(self.bob_spec, bob, [batch(k_s) for k_s, _ in keys], [k for _, k in keys])
-                return bob, add(acc, m | {"actor_updated": jnp.float32(1.0)})
+                drawn = [self._sample(with_tree(tree), demo, k_s) for k_s, _ in keys]
+                bob, m = td3.update_block(self.bob_spec, bob, [to_td3_batch(r) for r, _ in drawn],
+                                          [k for _, k in keys])
+                tree = reprioritize(tree, jnp.stack([i for _, i in drawn]), m["td_abs"])
+                return bob, add(acc, m | {"actor_updated": jnp.float32(1.0)}), tree
 
             # under vmap a batched `ready` makes this a select between the two results, once per iteration
-            bob, acc = jax.lax.cond(ready, lambda b: jax.lax.fori_loop(0, n_static // d, block, (b, zeros)),
-                                    lambda b: (b, zeros), bob)
+            bob, acc, tree = jax.lax.cond(
+                ready, lambda b, tr: jax.lax.fori_loop(0, n_static // d, block, (b, zeros, tr)),
+                lambda b, tr: (b, zeros, tr), bob, buffer.priority)
             n = jnp.where(ready, n_static, 0)
         else:
             n = jnp.where(ready, self._num_updates(bob_steps, train_freq), 0)
 
             def body(i, carry):
-                bob, acc = carry
+                bob, acc, tree = carry
                 k_s, k_u = sample(i)
-                bob, m = td3.update(self.bob_spec, bob, batch(k_s), k_u)
-                return bob, add(acc, m)
+                rows, idx = self._sample(with_tree(tree), demo, k_s)
+                bob, m = td3.update(self.bob_spec, bob, to_td3_batch(rows), k_u)
+                return bob, add(acc, m), reprioritize(tree, idx, m["td_abs"])
 
-            bob, acc = jax.lax.fori_loop(0, n, body, (bob, zeros))
+            bob, acc, tree = jax.lax.fori_loop(0, n, body, (bob, zeros, buffer.priority))
         per_update = jnp.maximum(n, 1).astype(jnp.float32)
         out = {"td3_critic_loss": acc["critic_loss"] / per_update, "td3_q": acc["q_mean"] / per_update,
                "td3_actor_loss": acc["actor_loss"] / jnp.maximum(acc["actor_updated"], 1.0)}
+        if demo is not None:
+            out |= {"td3_" + k: acc[k] / jnp.maximum(acc["actor_updated"], 1.0) for k in ("bc_loss", "q_filter_kept")}
         out = {k: jnp.where(n > 0, v, jnp.nan) for k, v in out.items()}
         out["td3_updates"] = n
-        return bob, out
+        return bob, with_tree(tree), out
 
     # -- evaluation and chunks --------------------------------------------------------------------
     def evaluate(self, st: SeedState, seed: jax.Array, index: jax.Array) -> dict:

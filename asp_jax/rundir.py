@@ -39,13 +39,13 @@ METRIC_COLUMNS = [
     "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
     "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss", "td3_actor_loss", "td3_q",
     "ppo_loss", "ppo_entropy", "eval_time_to_goal", "eval_final_distance", "alice_reward", "td3_updates",
-    "ppo_value_loss", "goal_coverage", "goal_entropy", "alice_goal_success",
+    "ppo_value_loss", "goal_coverage", "goal_entropy", "alice_goal_success", "td3_bc_loss", "td3_q_filter_kept",
 ]
 INT_COLUMNS = ("seed", "episode", "env_steps", "alice_env_steps")
 # iteration metrics averaged over a chunk into a row (NaN where a curriculum has none)
 ITER_COLUMNS = ("train_success", "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss",
                 "td3_actor_loss", "td3_q", "ppo_loss", "ppo_entropy", "alice_reward", "td3_updates",
-                "ppo_value_loss")
+                "ppo_value_loss", "td3_bc_loss", "td3_q_filter_kept")
 SINGLE_TASK = ("curriculum.name = 'none' (single-task Pendulum) is learner validation, not a curriculum run: "
                "python bench/validate_learners.py")
 

@@ -119,7 +119,7 @@ def filled_buffer(prog, key):
 
     ex = bob_example(prog.env)
     cap = prog.cfg.td3.buffer_size
-    buf = replay.init(cap, ex, check=False)
+    buf = replay.init(cap, ex, check=False, prioritized=prog.cfg.td3.prioritized)
     ks = jax.random.split(key, len(ex))
     rows = {k: jax.random.normal(kk, (cap,) + v.shape).astype(v.dtype) for (k, v), kk in zip(ex.items(), ks)}
     rows["ep_t"] = (jnp.arange(cap) % 50).astype(jnp.int32)
@@ -152,7 +152,7 @@ def program_updates(prog, devices: int, emitters: bool, repeats: int) -> dict:
     freq = jnp.full((S,), prog.cfg.td3.train_freq, jnp.float32)
 
     def phase(b, buffer, key, n_steps, f):
-        b, m = prog._bob_updates(b, buffer, key, n_steps, f)
+        b, _, m = prog._bob_updates(b, buffer, None, key, n_steps, f)
         return b, m["td3_updates"]
 
     fn = jax.vmap(phase)
@@ -288,7 +288,7 @@ def profile_config(a, path: str, n_devices: int) -> dict:
 
     def sampling(st, key):
         def body(i, acc):
-            rows = prog._sample(st.buffer, jax.random.fold_in(key, i))
+            rows, _ = prog._sample(st.buffer, st.demo, jax.random.fold_in(key, i))
             return acc + jnp.sum(rows["reward"]) + jnp.sum(rows["obs"][:, 0])
         return jax.lax.fori_loop(0, n_per_seed, body, jnp.float32(0.0))
 

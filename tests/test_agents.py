@@ -1,5 +1,6 @@
 """TD3/DDPG and PPO: probe environments, GAE by hand, masking, determinism, vmap over seeds and lrs."""
 
+import dataclasses
 from functools import partial
 
 import jax
@@ -415,3 +416,68 @@ def test_ppo_from_config_and_minibatch_check():
     np.testing.assert_array_equal(state.params["params"]["log_std"], 0.0)  # std 1 at init
     with pytest.raises(ValueError, match="minibatches"):
         ppo.update(spec, state, _ppo_random_rollout(jax.random.PRNGKey(0)), jax.random.PRNGKey(1))
+
+
+def test_importance_weights_scale_each_rows_squared_td_error_and_td_abs_is_the_larger_twin_error():
+    """Prioritized replay's critic step: loss = sum_i mean_rows w (Q_i - y)^2; weights 1 are the plain step."""
+    spec = TD3_SPEC
+    state = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER)
+    b, key = _random_batch(jax.random.PRNGKey(1)), jax.random.PRNGKey(2)
+    plain, m = td3.critic_update(spec, state, b, key)
+    ones, m1 = td3.critic_update(spec, state, b.replace(weight=jnp.ones(32)), key)
+    _close(plain, ones)
+    w = jnp.linspace(0.1, 1.0, 32)
+    _, mw = td3.critic_update(spec, state, b.replace(weight=w), key)
+    y = b.reward + state.hyper.gamma * (1 - b.terminal) * jnp.min(
+        spec.critic.apply(state.target_critic_params, b.next_obs, td3.target_action(spec, state, b.next_obs, key)), 0)
+    q = spec.critic.apply(state.critic_params, b.obs, b.action)
+    assert float(mw["critic_loss"]) == pytest.approx(float(jnp.sum(jnp.mean(w * (q - y) ** 2, -1))), rel=1e-5)
+    np.testing.assert_allclose(m["td_abs"], jnp.max(jnp.abs(q - y), 0), rtol=1e-5, atol=1e-6)
+
+
+def test_imitation_loss_on_demo_rows_with_the_q_filter():
+    """Nair et al. 2018: actor loss + bc_coef sum_demo [Q_1(s, a) > Q_1(s, mu(s))] ||mu(s) - a||^2 / n_demo,
+    computed by hand; non-demo rows and filtered rows add nothing; bc_coef 0 is the plain actor step."""
+    state = td3.init(TD3_SPEC, jax.random.PRNGKey(0), PROBE_HYPER | {"bc_coef": 2.0})
+    b = _random_batch(jax.random.PRNGKey(1)).replace(demo=jnp.arange(32) >= 24)  # the last 8 rows are demos
+    for q_filter in (True, False):
+        spec = dataclasses.replace(TD3_SPEC, q_filter=q_filter)
+        _, m = td3.actor_update(spec, state, b)
+        mu = spec.actor.apply(state.actor_params, b.obs)
+        q_pi = td3.q1(spec, state.critic_params, b.obs, mu)
+        keep = b.demo & ((td3.q1(spec, state.critic_params, b.obs, b.action) > q_pi) if q_filter else True)
+        bc = float(jnp.sum(jnp.where(keep, jnp.sum((mu - b.action) ** 2, -1), 0.0))) / 8
+        assert float(m["bc_loss"]) == pytest.approx(bc, rel=1e-5)
+        assert float(m["q_filter_kept"]) == pytest.approx(float(jnp.sum(keep)) / 8)
+        assert float(m["actor_loss"]) == pytest.approx(-float(jnp.mean(q_pi)) + 2.0 * bc, rel=1e-5)
+    spec = TD3_SPEC
+    filt_kept = float(td3.actor_update(spec, state, b)[1]["q_filter_kept"])
+    assert 0 < filt_kept < 1  # the filter drops some demo rows here (so the test can tell it acts)
+    zero = state.replace(hyper=state.hyper.replace(bc_coef=jnp.float32(0.0)))
+    _close(td3.actor_update(spec, zero, b)[0], td3.actor_update(spec, zero, b.replace(demo=None))[0])
+
+
+def test_svpg_direction_by_hand_for_two_particles():
+    """theta = 0 and 1, policy gradients 1 and 0, temperature 0.5: the median of the squared distances
+    [[0, 1], [1, 0]] is 0.5, so h^2 = 0.25 / log 3 and k = 1/9 between the particles; phi_i = 1/2 sum_j
+    [k_ji g_j / 0.5 + k_ji (theta_i - theta_j) / h^2]: the drive of each particle's own gradient plus the
+    kernel-weighted other's, and a repulsion pushing particle 0 down and particle 1 up."""
+    phi = ppo.svpg_direction(jnp.array([[0.0], [1.0]]), jnp.array([[1.0], [0.0]]), jnp.float32(0.5))
+    rep = 4 * np.log(3) / 9
+    np.testing.assert_allclose(phi[:, 0], [(2 - rep) / 2, (2 / 9 + rep) / 2], rtol=1e-5)
+
+
+def test_svpg_update_of_one_particle_at_temperature_one_is_ppo():
+    spec = ppo.PPOSpec(obs_dim=3, action_dim=2, hidden=8, epochs=2, num_minibatches=2)
+    state = ppo.init(spec, jax.random.PRNGKey(0))
+    k = jax.random.split(jax.random.PRNGKey(1), 4)
+    n, t = 2, 6
+    ro = ppo.Rollout(obs=jax.random.normal(k[0], (n, t, 3)), action=jax.random.normal(k[1], (n, t, 2)),
+                     log_prob=jnp.full((n, t), -2.0), value=jnp.zeros((n, t)),
+                     reward=jax.random.normal(k[2], (n, t)), terminal=jnp.zeros((n, t), bool).at[:, -1].set(True),
+                     mask=jnp.ones((n, t), bool), bootstrap_value=jnp.zeros((n,)))
+    one, m1 = ppo.update(spec, state, ro, k[3])
+    stacked = jax.tree.map(lambda x: x[None], (state, ro))
+    svpg, m2 = ppo.update_svpg(spec, stacked[0], stacked[1], k[3], jnp.float32(1.0))
+    _close(one, jax.tree.map(lambda x: x[0], svpg))
+    assert float(m1["pg_loss"]) == pytest.approx(float(m2["pg_loss"]), rel=1e-6)

@@ -57,6 +57,13 @@ def test_overrides(tmp_path):
         ("curriculum: {name: vds}\ntd3: {algo: ddpg}\n", [], r"vds' scores goals .* td3\.algo = 'ddpg' has one"),
         ("curriculum: {name: vds, vds_candidates: 0}\n", [], r"curriculum\.vds_candidates = 0: must be >= 1"),
         ("curriculum: {name: mega, mega_bandwidth: 0}\n", [], r"curriculum\.mega_bandwidth = 0\.0: must be > 0"),
+        ("td3: {per_alpha: 1.5}\n", [], r"td3\.per_alpha = 1\.5: must be >= 0\.0 and <= 1\.0"),
+        ("curriculum: {name: random, demo_buffer: true}\n", [], r"demo_buffer = true needs curriculum\.name 'asp'"),
+        ("curriculum: {name: asp, demo_buffer: true, behaviour_cloning: true}\n", [], r"behaviour_cloning false"),
+        ("curriculum: {name: asp, demo_buffer: true, demo_batch: 128}\n", [], r"demo_batch < td3\.batch_size"),
+        ("curriculum: {name: asp, alices: svpg, num_alices: 3}\n", [], r"alices = 'svpg' needs .* dividing train"),
+        ("curriculum: {name: asp, alices: svpg, num_alices: 2, alice_updates: episode}\n", [], r"svpg' needs"),
+        ("td3: {bc_coef: 0.5}\n", [], r"td3\.bc_coef = 0\.5: the imitation loss needs curriculum\.demo_buffer"),
     ],
 )
 def test_validation_errors(tmp_path, text, overrides, expect):
@@ -89,6 +96,38 @@ def test_asp_window_her_config_is_b7_plus_hindsight():
     assert her["curriculum"].pop("hindsight") is True and b7["curriculum"].pop("hindsight") is False
     assert (her.pop("name"), b7.pop("name")) == ("ur3e_sparse_asp_window_her", "ur3e_sparse_asp_window")
     assert her == b7
+
+
+def test_issue_20_replay_configs_differ_from_their_asp_configs_only_in_the_replay():
+    """RESULTS reads ur3e_sparse_asp_per as B.5 with prioritized replay and ur3e_sparse_asp_demo as B.6 with the
+    demonstration buffer in place of behavioural cloning; no other value may drift."""
+    load = lambda f: C.to_dict(C.load(REPO / "configs" / f))
+    asp, per = load("ur3e_sparse_asp.yaml"), load("ur3e_sparse_asp_per.yaml")
+    for k in ("per_alpha", "per_beta", "per_recent", "per_recent_window"):
+        asp["td3"].pop(k), per["td3"].pop(k)
+    asp.pop("name"), per.pop("name")
+    assert per == asp
+    bc, demo = load("ur3e_sparse_asp_bc.yaml"), load("ur3e_sparse_asp_demo.yaml")
+    assert bc["curriculum"].pop("behaviour_cloning") and not demo["curriculum"].pop("behaviour_cloning")
+    for section, keys in (("curriculum", ("demo_buffer", "demo_buffer_size", "demo_batch")), ("td3", ("bc_coef",))):
+        for k in keys:
+            bc[section].pop(k), demo[section].pop(k)
+    bc.pop("name"), demo.pop("name")
+    assert demo == bc
+
+
+def test_svpg_configs_differ_from_their_baselines_only_in_the_alices():
+    load = lambda f: C.to_dict(C.load(REPO / "configs" / f))
+    for base, svpg in (("pointmass_2d_two_alices.yaml", "pointmass_2d_svpg.yaml"),
+                       ("ur3e_sparse_asp.yaml", "ur3e_sparse_asp_svpg.yaml")):
+        a, b = load(base), load(svpg)
+        assert b["curriculum"].pop("alices") == "svpg" and a["curriculum"].pop("alices") == "turns"
+        assert b["curriculum"].pop("alice_updates") == "iteration"
+        a["curriculum"].pop("alice_updates")
+        for k in ("num_alices", "svpg_temperature"):
+            a["curriculum"].pop(k), b["curriculum"].pop(k)
+        a.pop("name"), b.pop("name")
+        assert a == b
 
 
 def test_cli_bad_config_exits_with_one_line(tmp_path):

@@ -89,3 +89,58 @@ def test_memory_bytes_and_refusal():
         replay.check_memory(10**13, EX, seeds=5)
     with pytest.raises(MemoryError):
         replay.init(10**13, EX)
+
+
+# -- prioritized replay with a recency bias (issue 20) -------------------------------------------------
+
+
+def _leaves(s):
+    return np.asarray(s.priority.nodes[2**s.priority.tree_depth - 1:])
+
+
+def test_prioritized_new_rows_get_the_largest_priority_and_masked_rows_none():
+    s = replay.init(6, EX, prioritized=True)
+    s = add(s, rows([1, 2, 3, 4]), jnp.array([True, False, True, True]))
+    np.testing.assert_allclose(_leaves(s), [1, 1, 1, 0, 0, 0, 0, 0])  # padding leaves of the tree stay 0
+    s = jax.jit(replay.set_priorities, static_argnums=(3, 4))(s, jnp.array([0, 2, 0]), jnp.array([9.0, 3.0, 2.0]),
+                                                              0.5, 0.25)
+    # (|td| + eps)^alpha; a repeated row keeps its last value
+    np.testing.assert_allclose(_leaves(s)[:3], [1.5, 1.0, 3.25 ** 0.5], rtol=1e-6)
+    assert float(s.priority.nodes[0]) == pytest.approx(1.5 + 1.0 + 3.25 ** 0.5, rel=1e-6)
+    # rows 3, 4, 5, then 0 overwritten, all at the largest value recorded so far (9.25^0.5, as Dopamine)
+    s = add(s, rows([5, 6, 7, 8]), jnp.ones(4, bool))
+    top = 9.25 ** 0.5
+    np.testing.assert_allclose(_leaves(s)[:6], [top, 1.0, 3.25 ** 0.5, top, top, top], rtol=1e-6)
+    nodes = np.asarray(s.priority.nodes)
+    inner = np.arange(2**s.priority.tree_depth - 1)  # every inner node holds the sum of its two children
+    np.testing.assert_allclose(nodes[inner], nodes[2 * inner + 1] + nodes[2 * inner + 2], rtol=1e-6)
+
+
+def test_prioritized_sampling_frequencies_and_importance_weights():
+    """Rows with leaf values 1, 2, 3, 4 (alpha = 1) and a recency share 0.5 over the newest 2 rows: P(i) =
+    0.5 p_i / 10 + 0.5 [i in {2, 3}] / 2 = 0.05, 0.10, 0.40, 0.45; weights (4 P)^-beta over the batch max."""
+    s = replay.init(4, EX, prioritized=True)
+    s = add(s, rows([0, 1, 2, 3]), jnp.ones(4, bool))
+    s = replay.set_priorities(s, jnp.arange(4), jnp.array([1.0, 2.0, 3.0, 4.0]), 1.0, 1e-9)
+    draw = jax.jit(lambda k: replay.sample_prioritized(s, k, 512, 0.5, 0.5, 2))
+    idx, w = jax.vmap(draw)(jax.random.split(jax.random.PRNGKey(0), 200))
+    p = np.array([0.05, 0.10, 0.40, 0.45])
+    freq = np.bincount(np.asarray(idx).ravel(), minlength=4) / idx.size
+    np.testing.assert_allclose(freq, p, atol=0.005)
+    want = (4 * p) ** -0.5
+    got = np.asarray(w[0]) * want[np.asarray(idx[0])].max()  # undo the batch-max normalisation
+    np.testing.assert_allclose(got, want[np.asarray(idx[0])], rtol=1e-5)
+    assert float(jnp.max(w)) == pytest.approx(1.0)
+    # without priorities and recency the rows come out uniformly with weight 1 (alpha 0: every leaf 1)
+    u = replay.init(4, EX, prioritized=True)
+    u = add(u, rows([0, 1, 2, 3]), jnp.ones(4, bool))
+    idx_u, w_u = replay.sample_prioritized(u, jax.random.PRNGKey(1), 4000, 0.4)
+    np.testing.assert_allclose(np.bincount(np.asarray(idx_u), minlength=4) / 4000, 0.25, atol=0.03)
+    np.testing.assert_allclose(w_u, 1.0, rtol=1e-6)
+
+
+def test_prioritized_sampling_never_draws_an_unwritten_row():
+    s = replay.init(100, EX, prioritized=True)
+    s = add(s, rows([7, 8, 9]), jnp.ones(3, bool))
+    idx, _ = replay.sample_prioritized(s, jax.random.PRNGKey(0), 4096, 0.4, 0.3, 50)
+    assert set(np.asarray(idx).tolist()) == {0, 1, 2}

@@ -5,6 +5,7 @@ import csv
 import dataclasses
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
@@ -38,6 +39,16 @@ VARIANTS = {
     "asp_time_bounded_steps": {"curriculum.name": "asp", "curriculum.alice_reward": "time_bounded",
                                "td3.train_freq": 1, "td3.train_freq_unit": "step", "env.dim": 2,
                                "curriculum.stop": "head"},
+    # the thesis's replay proposals (issue 20): prioritized replay with a recency bias, Alice's demonstrations
+    # in their own buffer with the imitation loss and Q-filter; Bob's static update blocks
+    "asp_per_recent_demo_qfilter": {
+        "curriculum.name": "asp", "curriculum.alice_reward": "sparse", "curriculum.demo_buffer": True,
+        "curriculum.demo_batch": 4, "curriculum.demo_buffer_size": 64, "td3.bc_coef": 1.0, "td3.per_alpha": 0.6,
+        "td3.per_recent": 0.25, "td3.per_recent_window": 50,
+    },
+    # several Alices kept apart by Stein variational policy gradient (issue 20), 2 slots each
+    "asp_svpg_2alices": {"curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.num_alices": 2,
+                         "curriculum.alices": "svpg", "curriculum.svpg_temperature": 0.5},
     # the thesis-faithful choices together (issue 18)
     "asp_faithful_window_bc_randgoal": {
         "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.dynamic_window": True,
@@ -98,8 +109,32 @@ def test_every_curriculum_variant_runs(tmp_path, name):
 def test_bob_minibatches_are_relabelled_exactly_with_her_or_hindsight(name, relabels):
     prog = Program.build(tiny(**VARIANTS[name]))
     state = jax.eval_shape(prog.init, np.int32(0))
-    batch = jax.eval_shape(prog._sample, state.buffer, jax.random.PRNGKey(0))
+    batch, _ = jax.eval_shape(prog._sample, state.buffer, state.demo, jax.random.PRNGKey(0))
     assert ("relabelled" in batch) == relabels
+
+
+def test_demo_rows_come_last_once_alice_has_demonstrated_and_updates_write_priorities():
+    """Bob's minibatch with a demonstration buffer: the teacher's rows of his replay, then demo_batch rows
+    of the demo buffer flagged ``demo`` (rows of his replay, unflagged, while it is empty); prioritized
+    replay gives the replay's rows importance weights (demo rows 1), and Bob's updates of an iteration
+    write new priorities (every row starts at the largest, 1)."""
+    prog = Program.build(tiny(**VARIANTS["asp_per_recent_demo_qfilter"]))
+    st = jax.jit(prog.init)(np.int32(0))
+    rows, idx = jax.jit(prog._sample)(st.buffer, st.demo, jax.random.PRNGKey(0))
+    assert rows["obs"].shape[0] == 16 and idx.shape == (12,) and not bool(jnp.any(rows["demo"]))
+    step = jax.jit(prog.iteration)
+    for _ in range(6):
+        st, m = step(st)
+    assert int(st.demo.size) > 0 and int(st.buffer.size) > 0  # Bob's sparse-reward failures give demos
+    rows, idx = jax.jit(prog._sample)(st.buffer, st.demo, jax.random.PRNGKey(1))
+    np.testing.assert_array_equal(rows["demo"], np.arange(16) >= 12)
+    np.testing.assert_array_equal(rows["weight"][12:], 1.0)
+    assert float(jnp.max(rows["weight"])) == pytest.approx(1.0)
+    demo_obs = np.asarray(st.demo.data["obs"][: int(st.demo.size)])
+    assert all(any(np.array_equal(o, d) for d in demo_obs) for o in np.asarray(rows["obs"][12:]))
+    leaves = np.asarray(st.buffer.priority.nodes[2**st.buffer.priority.tree_depth - 1:])[: int(st.buffer.size)]
+    assert int(m["td3_updates"]) > 0 and np.any(leaves != leaves.max())  # updates wrote TD-error priorities
+    assert np.isfinite(float(m["td3_bc_loss"])) and 0.0 <= float(m["td3_q_filter_kept"]) <= 1.0
 
 
 def _chunk_once(cfg, seeds):

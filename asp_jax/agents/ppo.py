@@ -9,7 +9,9 @@ API (pure functions; ``spec`` is static, everything in ``PPOState`` is traced):
 - ``act(spec, state, obs, key=None) -> (action, log_prob, value)``: a ~ N(mean(s), exp(log_std)); no
   key = the deterministic mean. Actions are *not* clipped here (the env clips to [-1, 1]); the
   log-prob is of the unclipped sample, as SB3.
-- ``gae(rollout, gamma, lam) -> (advantages, returns)``; ``update(spec, state, rollout, key)``.
+- ``gae(rollout, gamma, lam) -> (advantages, returns)``; ``update(spec, state, rollout, key)``;
+  ``update_svpg(spec, states, rollouts, key, temperature)``: n particles moved by Stein variational policy
+  gradient (Liu et al. 2017) of their PPO gradients (several Alices kept apart, the thesis's §7.4).
 
 A ``Rollout`` is N trajectories padded to T steps (leaves ``[N, T, ...]``):
 ``obs, action, log_prob, value, reward``; ``mask`` (valid step); ``terminal`` (true end after this
@@ -36,6 +38,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import jax
+import jax.flatten_util
 import jax.numpy as jnp
 from flax import struct
 
@@ -198,47 +201,109 @@ def _loss(spec: PPOSpec, params, hyper: PPOHyper, mb: dict) -> tuple[jax.Array, 
     return loss, aux
 
 
-def update(spec: PPOSpec, state: PPOState, rollout: Rollout, key: jax.Array) -> tuple[PPOState, dict]:
-    h = state.hyper
+def _flat(rollout: Rollout, h: PPOHyper) -> dict:
+    """The rollout's N*T steps with their advantages and returns, padded steps' inputs zeroed (a NaN there
+    would otherwise reach the gradients through where())."""
     n, t = rollout.mask.shape
     total = n * t
-    m = spec.num_minibatches
-    if total % m:
-        raise ValueError(f"ppo: {n} x {t} = {total} rollout steps do not split into {m} equal minibatches")
     adv, ret = gae(rollout, h.gamma, h.gae_lambda)
     valid = rollout.mask.reshape(total).astype(bool)
-    # Zero the padded steps' inputs: a NaN there would otherwise reach the gradients through where().
     clean = lambda x: jnp.where(valid.reshape(total, *([1] * (x.ndim - 1))), x, 0.0)
-    flat = {
+    return {
         "obs": clean(rollout.obs.reshape(total, -1)), "action": clean(rollout.action.reshape(total, -1)),
         "log_prob": clean(rollout.log_prob.reshape(total)), "mask": valid,
         "adv": adv.reshape(total), "ret": ret.reshape(total),
     }
 
-    def minibatch(carry, mb):
-        params, opt_state = carry
-        (_, aux), grads = jax.value_and_grad(_loss, argnums=1, has_aux=True)(spec, params, h, mb)
-        new_params, new_opt, gnorm = common.apply_adam(_ADAM, params, grads, opt_state, h.lr, h.max_grad_norm)
-        any_valid = jnp.any(mb["mask"])
-        keep = lambda new, old: jax.tree_util.tree_map(lambda a, b: jnp.where(any_valid, a, b), new, old)
-        aux["grad_norm"] = gnorm
-        return (keep(new_params, params), keep(new_opt, opt_state)), aux
 
-    def epoch(carry, k):
-        perm = jax.random.permutation(k, total)
-        mbs = jax.tree_util.tree_map(lambda x: x[perm].reshape(m, total // m, *x.shape[1:]), flat)
-        return jax.lax.scan(minibatch, carry, mbs)
+def _minibatches(spec: PPOSpec, flat: dict, key: jax.Array) -> dict:
+    """One epoch's reshuffle into ``num_minibatches`` equal minibatches (leaves ``[m, total / m, ...]``)."""
+    total, m = flat["mask"].shape[0], spec.num_minibatches
+    if total % m:
+        raise ValueError(f"ppo: {total} rollout steps do not split into {m} equal minibatches")
+    perm = jax.random.permutation(key, total)
+    return jax.tree_util.tree_map(lambda x: x[perm].reshape(m, total // m, *x.shape[1:]), flat)
 
-    (params, opt_state), aux = jax.lax.scan(
-        epoch, (state.params, state.opt_state), jax.random.split(key, spec.epochs)
-    )
+
+def _adam_step(params, opt_state, grads, h: PPOHyper, any_valid: jax.Array):
+    """Adam on ``grads``; a minibatch with no valid step leaves parameters and optimiser state unchanged."""
+    new_params, new_opt, gnorm = common.apply_adam(_ADAM, params, grads, opt_state, h.lr, h.max_grad_norm)
+    keep = lambda new, old: jax.tree_util.tree_map(lambda a, b: jnp.where(any_valid, a, b), new, old)
+    return keep(new_params, params), keep(new_opt, opt_state), gnorm
+
+
+def _metrics(aux: dict, rollout: Rollout) -> dict:
     metrics = {k: jnp.mean(v) for k, v in aux.items()}
     w = rollout.mask.astype(jnp.float32)
     metrics["value_mean"] = jnp.sum(rollout.value * w) / jnp.maximum(jnp.sum(w), 1.0)
-    return state.replace(params=params, opt_state=opt_state, step=state.step + 1), metrics
+    return metrics
+
+
+def update(spec: PPOSpec, state: PPOState, rollout: Rollout, key: jax.Array) -> tuple[PPOState, dict]:
+    h = state.hyper
+    flat = _flat(rollout, h)
+
+    def minibatch(carry, mb):
+        params, opt_state = carry
+        (_, aux), grads = jax.value_and_grad(_loss, argnums=1, has_aux=True)(spec, params, h, mb)
+        params, opt_state, aux["grad_norm"] = _adam_step(params, opt_state, grads, h, jnp.any(mb["mask"]))
+        return (params, opt_state), aux
+
+    epoch = lambda carry, k: jax.lax.scan(minibatch, carry, _minibatches(spec, flat, k))
+    (params, opt_state), aux = jax.lax.scan(epoch, (state.params, state.opt_state), jax.random.split(key, spec.epochs))
+    return state.replace(params=params, opt_state=opt_state, step=state.step + 1), _metrics(aux, rollout)
+
+
+def svpg_direction(theta: jax.Array, grad_j: jax.Array, temperature: jax.Array) -> jax.Array:
+    """Stein variational policy gradient (Liu et al. 2017, eq. 5) for n particles ``theta`` [n, P] with
+    policy gradients ``grad_j`` [n, P] (of the objective J, ascent): phi_i = 1/n sum_j [k(theta_j, theta_i)
+    grad_j / temperature + grad_{theta_j} k(theta_j, theta_i)], the second term pushing particle i away from
+    the others. RBF kernel k = exp(-||theta_j - theta_i||^2 / (2 h^2)) with the median heuristic of SVGD's
+    reference code, h^2 = median of the n x n squared distances / (2 log(n + 1))."""
+    n = theta.shape[0]
+    diff = theta[:, None, :] - theta[None, :, :]  # [j, i, P]: theta_j - theta_i
+    d2 = jnp.sum(diff ** 2, axis=-1)
+    h2 = jnp.maximum(jnp.median(d2) / (2.0 * jnp.log(n + 1.0)), 1e-12)
+    k = jax.lax.stop_gradient(jnp.exp(-d2 / (2.0 * h2)))  # [j, i]
+    drive = jnp.einsum("ji,jp->ip", k, grad_j) / temperature
+    repulse = jnp.einsum("ji,jip->ip", k, -diff / h2)
+    return (drive + repulse) / n
+
+
+def update_svpg(spec: PPOSpec, states: PPOState, rollouts: Rollout, key: jax.Array,
+                temperature: jax.Array) -> tuple[PPOState, dict]:
+    """PPO for n particles (leading axis of ``states`` and ``rollouts``, each on its own trajectories) whose
+    minibatch steps follow ``svpg_direction`` of their PPO gradients instead of each its own (the thesis's
+    proposal of §7.4 for several Alices). The kernel is over each particle's whole parameter vector (the
+    thesis's Alice shares one trunk between policy and value). With one particle and temperature 1 this is
+    ``update``."""
+    h = states.hyper
+    flat = jax.vmap(_flat)(rollouts, h)
+    ravel = jax.vmap(lambda p: jax.flatten_util.ravel_pytree(p)[0])
+    unravel = jax.flatten_util.ravel_pytree(jax.tree.map(lambda x: x[0], states.params))[1]
+
+    def minibatch(carry, mb):
+        params, opt_state = carry
+        grad_fn = jax.vmap(jax.value_and_grad(_loss, argnums=1, has_aux=True), in_axes=(None, 0, 0, 0))
+        (_, aux), grads = grad_fn(spec, params, h, mb)
+        phi = svpg_direction(ravel(params), -ravel(grads), temperature)  # the loss's gradient is -grad J
+        grads = jax.vmap(unravel)(-phi)
+        params, opt_state, aux["grad_norm"] = jax.vmap(_adam_step)(params, opt_state, grads, h,
+                                                                   jnp.any(mb["mask"], axis=-1))
+        return (params, opt_state), aux
+
+    def epoch(carry, k):  # one reshuffle for all particles (each of its own steps)
+        mbs = jax.vmap(lambda f: _minibatches(spec, f, k))(flat)
+        return jax.lax.scan(minibatch, carry, jax.tree.map(lambda x: jnp.swapaxes(x, 0, 1), mbs))
+
+    carry = (states.params, states.opt_state)
+    (params, opt_state), aux = jax.lax.scan(epoch, carry, jax.random.split(key, spec.epochs))
+    merged = jax.tree.map(lambda x: x.reshape(-1, *x.shape[2:]), rollouts)  # metrics over all particles' steps
+    metrics = _metrics(jax.tree.map(lambda v: v.reshape(-1), aux), merged)
+    return states.replace(params=params, opt_state=opt_state, step=states.step + 1), metrics
 
 
 __all__ = [
     "PPOHyper", "PPOSpec", "PPOState", "Rollout", "act", "entropy", "from_config", "gae", "init",
-    "log_prob", "update", "value",
+    "log_prob", "svpg_direction", "update", "update_svpg", "value",
 ]

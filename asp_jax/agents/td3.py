@@ -24,6 +24,13 @@ every ``policy_delay``-th critic update (counted from 1, as SB3) also updates th
 it keeps the tanh policy off its bounds; 0 = off, the thesis) and Polyak-averages all targets with
 ``tau``. ``algo: ddpg``: one critic, no target smoothing, delay 1 (Table 5.2). Adam (PyTorch defaults,
 eps 1e-8); optional global grad-norm clipping (``max_grad_norm``, 0 = off; Table 5.2's DDPG uses 1.0).
+
+Two optional per-row fields of a ``Transition`` (None = off): ``weight``, importance weights of prioritized
+replay that scale each row's squared TD error (Schaul et al. 2016), the update then reports each row's
+``td_abs`` = max_i |Q_i(s, a) - y| (the larger twin error, as LAP, Fujimoto et al. 2020) for its new
+priority; and ``demo``, rows from a demonstration buffer, which add an imitation loss to the actor's
+(Nair et al. 2018; the thesis's proposal of §7.4): ``bc_coef x sum_demo f_i ||mu(s_i) - a_i||^2 / n_demo``,
+with the Q-filter f_i = [Q_1(s_i, a_i) > Q_1(s_i, mu(s_i))] (``spec.q_filter``; else f_i = 1).
 """
 
 from __future__ import annotations
@@ -48,9 +55,12 @@ class Transition:
     reward: jax.Array  # [...]
     next_obs: jax.Array  # [..., obs_dim]
     terminal: jax.Array  # [...] bool/float: true end, no bootstrap
+    weight: Any = None  # [...] importance weights of the squared TD errors (prioritized replay), or None
+    demo: Any = None  # [...] bool: a demonstration row (imitation loss on the actor), or None
 
 
 TRANSITION_FIELDS = ("obs", "action", "reward", "next_obs", "terminal")
+OPTIONAL_FIELDS = ("weight", "demo")
 
 
 @struct.dataclass
@@ -64,6 +74,7 @@ class TD3Hyper:
     target_noise_clip: Any = 0.5
     max_grad_norm: Any = 0.0
     action_l2: Any = 0.0
+    bc_coef: Any = 0.0
 
 
 @dataclass(frozen=True)
@@ -77,6 +88,7 @@ class TD3Spec:
     num_critics: int = 2
     target_smoothing: bool = True
     uniform_target_noise: bool = False
+    q_filter: bool = True
     defaults: TD3Hyper = field(default_factory=TD3Hyper)
 
     @property
@@ -110,12 +122,13 @@ def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
         actor_lr=cfg.actor_lr, critic_lr=cfg.critic_lr, gamma=cfg.gamma, tau=cfg.tau,
         expl_noise=cfg.expl_noise, target_noise=cfg.target_noise, target_noise_clip=cfg.target_noise_clip,
         max_grad_norm=getattr(cfg, "max_grad_norm", 0.0), action_l2=getattr(cfg, "action_l2", 0.0),
+        bc_coef=getattr(cfg, "bc_coef", 0.0),
     )
     return TD3Spec(
         obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
         batch_size=cfg.batch_size, policy_delay=1 if ddpg else cfg.policy_delay,
         num_critics=1 if ddpg else 2, target_smoothing=not ddpg,
-        uniform_target_noise=cfg.uniform_target_noise, defaults=defaults,
+        uniform_target_noise=cfg.uniform_target_noise, q_filter=getattr(cfg, "q_filter", True), defaults=defaults,
     )
 
 
@@ -144,8 +157,8 @@ def as_transition(data: Any) -> Transition:
     if isinstance(data, Transition):
         return data
     if isinstance(data, Mapping):
-        return Transition(**{k: data[k] for k in TRANSITION_FIELDS})
-    return Transition(**{k: getattr(data, k) for k in TRANSITION_FIELDS})
+        return Transition(**{k: data[k] for k in TRANSITION_FIELDS}, **{k: data.get(k) for k in OPTIONAL_FIELDS})
+    return Transition(**{k: getattr(data, k) for k in TRANSITION_FIELDS + OPTIONAL_FIELDS})
 
 
 def target_action(spec: TD3Spec, state: TD3State, next_obs: jax.Array, key: jax.Array) -> jax.Array:
@@ -175,16 +188,18 @@ def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) ->
     q_next = jnp.min(spec.critic.apply(state.target_critic_params, b.next_obs, next_a), axis=0)
     y = jax.lax.stop_gradient(reward + h.gamma * not_terminal * q_next)
 
+    w = 1.0 if b.weight is None else b.weight
+
     def critic_loss(cp):
         q = spec.critic.apply(cp, b.obs, b.action)  # [num_critics, batch]
-        return jnp.sum(jnp.mean((q - y[None]) ** 2, axis=-1)), q
+        return jnp.sum(jnp.mean(w * (q - y[None]) ** 2, axis=-1)), q
 
     (c_loss, q), c_grads = jax.value_and_grad(critic_loss, has_aux=True)(state.critic_params)
     critic_params, critic_opt, _ = common.apply_adam(
         _ADAM, state.critic_params, c_grads, state.critic_opt, h.critic_lr, h.max_grad_norm
     )
     new = state.replace(critic_params=critic_params, critic_opt=critic_opt, step=state.step + 1)
-    return new, {"critic_loss": c_loss, "q_mean": jnp.mean(q[0])}
+    return new, {"critic_loss": c_loss, "q_mean": jnp.mean(q[0]), "td_abs": jnp.max(jnp.abs(q - y[None]), axis=0)}
 
 
 def q1(spec: TD3Spec, critic_params: Any, obs: jax.Array, action: jax.Array) -> jax.Array:
@@ -200,9 +215,18 @@ def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, 
 
     def actor_loss(ap):
         a = spec.actor.apply(ap, b.obs)
-        return -jnp.mean(q1(spec, state.critic_params, b.obs, a)) + h.action_l2 * jnp.mean(a ** 2)
+        q_pi = q1(spec, state.critic_params, b.obs, a)
+        loss = -jnp.mean(q_pi) + h.action_l2 * jnp.mean(a ** 2)
+        if b.demo is None:
+            return loss, {}
+        keep = b.demo.astype(bool)
+        if spec.q_filter:  # imitate only where the demonstrated action's Q beats the policy's
+            keep &= jax.lax.stop_gradient(q1(spec, state.critic_params, b.obs, b.action) > q_pi)
+        n_demo = jnp.maximum(jnp.sum(b.demo.astype(jnp.float32)), 1.0)
+        bc = jnp.sum(jnp.where(keep, jnp.sum((a - b.action) ** 2, axis=-1), 0.0)) / n_demo
+        return loss + h.bc_coef * bc, {"bc_loss": bc, "q_filter_kept": jnp.sum(keep) / n_demo}
 
-    a_loss, a_grads = jax.value_and_grad(actor_loss)(state.actor_params)
+    (a_loss, aux), a_grads = jax.value_and_grad(actor_loss, has_aux=True)(state.actor_params)
     actor_params, actor_opt, _ = common.apply_adam(
         _ADAM, state.actor_params, a_grads, state.actor_opt, h.actor_lr, h.max_grad_norm
     )
@@ -211,7 +235,11 @@ def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, 
         target_actor_params=common.polyak(state.target_actor_params, actor_params, h.tau),
         target_critic_params=common.polyak(state.target_critic_params, state.critic_params, h.tau),
     )
-    return new, {"actor_loss": a_loss}
+    return new, {"actor_loss": a_loss} | aux
+
+
+def _actor_metrics(batch: Any) -> tuple[str, ...]:
+    return ("actor_loss",) + (() if as_transition(batch).demo is None else ("bc_loss", "q_filter_kept"))
 
 
 def update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
@@ -224,10 +252,8 @@ def update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[
     if spec.policy_delay == 1:
         state, m_a = actor_update(spec, state, batch)
     else:
-        state, m_a = jax.lax.cond(
-            updated, lambda s: actor_update(spec, s, batch),
-            lambda s: (s, {"actor_loss": jnp.float32(0.0)}), state,
-        )
+        skipped = {k: jnp.float32(0.0) for k in _actor_metrics(batch)}
+        state, m_a = jax.lax.cond(updated, lambda s: actor_update(spec, s, batch), lambda s: (s, skipped), state)
     return state, m | m_a | {"actor_updated": updated.astype(jnp.float32)}
 
 
@@ -235,15 +261,18 @@ def update_block(spec: TD3Spec, state: TD3State, batches: list, keys: list) -> t
     """``policy_delay`` updates in a row, equal to as many ``update`` calls when ``state.step`` is a
     multiple of ``policy_delay`` on entry: a critic step on each batch, then the actor step on the last.
     The delay is then known statically, so no update computes an actor step it discards (under ``vmap``
-    ``update``'s ``lax.cond`` does). Metrics: summed critic loss and Q over the block, the actor loss."""
+    ``update``'s ``lax.cond`` does). Metrics: summed critic loss and Q over the block, the actor's metrics,
+    and ``td_abs`` [policy_delay, batch], each batch's TD errors."""
     if len(batches) != spec.policy_delay or len(keys) != spec.policy_delay:
         raise ValueError(f"update_block takes policy_delay = {spec.policy_delay} batches and keys")
     c_loss = q = jnp.float32(0.0)
+    td = []
     for batch, key in zip(batches, keys):
         state, m = critic_update(spec, state, batch, key)
         c_loss, q = c_loss + m["critic_loss"], q + m["q_mean"]
+        td.append(m["td_abs"])
     state, m_a = actor_update(spec, state, batches[-1])
-    return state, {"critic_loss": c_loss, "q_mean": q, "actor_loss": m_a["actor_loss"]}
+    return state, {"critic_loss": c_loss, "q_mean": q, "td_abs": jnp.stack(td)} | m_a
 
 
 def update_many(

@@ -15,10 +15,15 @@ leaves room:
 - ``t_B`` is Bob's number of steps, his time limit if he failed.
 
 As a teacher (``asp_jax.curricula``; the interface is described in ``random_goals``): ``propose`` is
-Algorithm 2 for every slot, with Alice ``iteration mod num_alices`` playing all B slots and a random
+Algorithm 2 for every slot, with Alice ``iteration mod num_alices`` playing all B slots (with
+``curriculum.alices: svpg`` every Alice plays B / num_alices slots and all update together by Stein
+variational policy gradient, ``ppo.update_svpg``: the thesis's §7.4 proposal) and a random
 target-space goal every ``random_goal_every``-th episode (§7.3.4; that slot's trajectory is left out of
 Alice's update and of BC); ``learn`` is Algorithm 1's end: Alice's reward (§6.3), her PPO update on
-``(0, ..., 0, r_A)``, dynamic windowing (eq. 6.2) and behavioural cloning (§6.4.2).
+``(0, ..., 0, r_A)``, dynamic windowing (eq. 6.2) and behavioural cloning (§6.4.2): the relabelled
+trajectories go into Bob's replay, or with ``curriculum.demo_buffer`` into his demonstration buffer
+(``SeedState.demo``; the thesis's proposal of §7.4), of which the program mixes ``demo_batch`` rows into
+each of Bob's minibatches for the imitation loss of ``td3``.
 
 Vectorised vs thesis-faithful (issue 18; ``curriculum.alice_updates``, ``window_per``, ``stop_step``): by
 default Alice takes one PPO update per iteration on its B episodes, each slot keeps its own window moved
@@ -198,18 +203,30 @@ def stop_rule(cur) -> dict:
             "stop_head": cur.stop_head_at if cur.stop == "head" else None}
 
 
+def slot_owners(B: int, num_alices: int) -> jax.Array:
+    """``curriculum.alices: svpg``: slot i is played by Alice i // (B / num_alices)."""
+    return jnp.arange(B) // (B // num_alices)
+
+
 def propose(prog, st, inits, random_goals, reset_keys, key):
     """Algorithm 2 in every slot from the slot's s0; returns Alice's goals (random ones where due)."""
     cfg, env, B = prog.cfg, prog.env, prog.num_envs
     cur = cfg.curriculum
-    alice_id = st.iteration % cur.num_alices
-    alice = jax.tree.map(lambda x: x[alice_id], st.alice)
     s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
-    act_a = lambda o, k: ppo.act(prog.alice_spec, alice, o, k)
     window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
-    traj_a, t_a, g_alice = jax.vmap(
-        lambda s, w, k: alice_episode(env, act_a, s, cfg.ppo.max_steps, w, key=k, **stop_rule(cur))
-    )(s0, window, jax.random.split(key, B))
+    episode = lambda act, s, w, k: alice_episode(env, act, s, cfg.ppo.max_steps, w, key=k, **stop_rule(cur))
+    keys = jax.random.split(key, B)
+    if cur.alices == "svpg":  # every Alice plays her slots
+        alice_id = alice = None
+        per_slot = jax.tree.map(lambda x: x[slot_owners(B, cur.num_alices)], st.alice)
+        traj_a, t_a, g_alice = jax.vmap(
+            lambda a, s, w, k: episode(lambda o, kk: ppo.act(prog.alice_spec, a, o, kk), s, w, k)
+        )(per_slot, s0, window, keys)
+    else:  # Alice iteration mod num_alices plays every slot
+        alice_id = st.iteration % cur.num_alices
+        alice = jax.tree.map(lambda x: x[alice_id], st.alice)
+        act_a = lambda o, k: ppo.act(prog.alice_spec, alice, o, k)
+        traj_a, t_a, g_alice = jax.vmap(lambda s, w, k: episode(act_a, s, w, k))(s0, window, keys)
     episode = st.iteration * B + jnp.arange(B) + 1  # per seed, from 1
     if cur.random_goal_every > 0:
         from_alice = episode % cur.random_goal_every != 0
@@ -233,11 +250,15 @@ def learn(prog, st, record, from_alice, bob, buffer, key):
         obs=traj_a.obs, action=traj_a.action, log_prob=traj_a.log_prob, value=traj_a.value,
         reward=rewards, terminal=terminal, mask=mask_a, bootstrap_value=jnp.zeros(mask_a.shape, jnp.float32),
     )
-    if cur.alice_updates == "episode":
-        new_alice, m_ppo = update_per_episode(prog.alice_spec, alice, batch, from_alice, key)
+    if cur.alices == "svpg":  # slots are contiguous per Alice: [B, T] -> [num_alices, B / num_alices, T]
+        split = jax.tree.map(lambda x: x.reshape(cur.num_alices, -1, *x.shape[1:]), batch)
+        alices, m_ppo = ppo.update_svpg(prog.alice_spec, st.alice, split, key, cur.svpg_temperature)
     else:
-        new_alice, m_ppo = ppo.update(prog.alice_spec, alice, batch, key)
-    alices = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), st.alice, new_alice)
+        if cur.alice_updates == "episode":
+            new_alice, m_ppo = update_per_episode(prog.alice_spec, alice, batch, from_alice, key)
+        else:
+            new_alice, m_ppo = ppo.update(prog.alice_spec, alice, batch, key)
+        alices = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), st.alice, new_alice)
     window = st.window
     if cur.dynamic_window and cur.window_per == "seed":  # every slot shares the seed's window
         w = update_seed_window(st.window[0], bob.success, from_alice, cfg.ppo.max_steps)
@@ -245,10 +266,13 @@ def learn(prog, st, record, from_alice, bob, buffer, key):
     elif cur.dynamic_window:
         window = jnp.where(from_alice, update_window(st.window, bob.success, cfg.ppo.max_steps), st.window)
     metrics = {}
-    if cur.behaviour_cloning:
+    if cur.behaviour_cloning or cur.demo_buffer:  # into Bob's replay (BC) or his demonstration buffer
         bc = jax.vmap(lambda tr, g: relabel_for_bc(env, tr, g))(traj_a, goals)
         bc_mask = bc.pop("mask") & (from_alice & ~bob.success)[:, None]
-        buffer = replay.add_trajectories(buffer, bc, bc_mask)
+        if cur.demo_buffer:
+            st = st.replace(demo=replay.add_trajectories(st.demo, bc, bc_mask))
+        else:
+            buffer = replay.add_trajectories(buffer, bc, bc_mask)
         metrics["bc_transitions"] = jnp.sum(bc_mask)
     alice_steps = jnp.sum(jnp.where(from_alice, t_a, 0))
     n_alice = jnp.maximum(jnp.sum(from_alice), 1)

@@ -42,15 +42,21 @@ def relabel_offsets(key: jax.Array, ep_t: jax.Array, ep_len: jax.Array, strategy
 
 def sample(env, buffer, key: jax.Array, n: int, k: int, strategy: str = "future",
            terminal: str = "success") -> dict:
-    """A minibatch of ``n`` Bob transitions with HER relabelling; the dict layout of Bob's replay.
+    """A minibatch of ``n`` uniformly drawn Bob transitions with HER relabelling (``relabelled``)."""
+    k_idx, k_relabel = jax.random.split(key)
+    return relabelled(env, buffer, replay.sample_indices(buffer, k_idx, n), k_relabel, k, strategy, terminal)
+
+
+def relabelled(env, buffer, idx: jax.Array, key: jax.Array, k: int, strategy: str = "future",
+               terminal: str = "success") -> dict:
+    """Rows ``idx`` of Bob's replay, a share ``k / (k + 1)`` relabelled; the dict layout of Bob's replay.
     ``terminal``: ``success`` ends a relabelled transition where it reaches its new goal; ``stored`` keeps
     the stored termination (SB3's ``HerReplayBuffer`` recomputes the reward only)."""
-    k_idx, k_relabel, k_off = jax.random.split(key, 3)
-    idx = replay.sample_indices(buffer, k_idx, n)
+    k_relabel, k_off = jax.random.split(key)
     tr = replay.gather(buffer, idx)
     future = (idx + relabel_offsets(k_off, tr["ep_t"], tr["ep_len"], strategy)) % buffer.capacity
     new_goal = replay.gather(buffer, future)["achieved_next"]
-    relabel = jax.random.uniform(k_relabel, (n,)) < k / (k + 1.0)
+    relabel = jax.random.uniform(k_relabel, idx.shape) < k / (k + 1.0)
     goal = jnp.where(relabel[:, None], new_goal, tr["goal"])
     return relabel_batch(env, tr, goal, terminal) | {"relabelled": relabel}
 
@@ -63,9 +69,9 @@ def relabel_batch(env, tr: dict, goal: jax.Array, terminal: str = "success") -> 
     return tr | {"goal": goal, "reward": env.compute_reward(tr["achieved_next"], goal), "terminal": done}
 
 
-def minibatch(prog, buffer, key: jax.Array) -> dict:
-    """Bob's minibatch of one update, relabelled with ``curriculum.her_k`` and ``her_strategy``."""
-    cur, n = prog.cfg.curriculum, prog.bob_spec.batch_size
+def minibatch(prog, buffer, idx: jax.Array, key: jax.Array) -> dict:
+    """Rows ``idx`` of Bob's replay for one update, relabelled with ``curriculum.her_k`` and ``her_strategy``."""
+    cur = prog.cfg.curriculum
     if cur.her_k > 0:
-        return sample(prog.env, buffer, key, n, cur.her_k, cur.her_strategy, cur.her_terminal)
-    return replay.sample(buffer, key, n)
+        return relabelled(prog.env, buffer, idx, key, cur.her_k, cur.her_strategy, cur.her_terminal)
+    return replay.gather(buffer, idx)

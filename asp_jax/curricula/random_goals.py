@@ -10,8 +10,9 @@ specs) and one seed's ``SeedState``; this module is the simplest one, and the mo
   what ``learn`` needs of the proposal.
 - ``learn(prog, st, record, from_alice, bob_result, buffer, key) -> (st, buffer, metrics)``: the teacher's
   update from Bob's outcome (and any transitions it adds to Bob's replay).
-- ``minibatch(prog, buffer, key) -> rows``: a minibatch of Bob's replay for one update; with
-  ``curriculum.hindsight`` relabelled by HER.
+- ``minibatch(prog, buffer, idx, key) -> rows``: rows ``idx`` of Bob's replay as the minibatch of one
+  update (the program draws ``idx``, uniformly or by priority); with ``curriculum.hindsight`` relabelled
+  by HER.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ def learn(prog, st, record, from_alice, bob_result, buffer, key):
     return st, buffer, {}
 
 
-def minibatch(prog, buffer, key: jax.Array) -> dict:
+def minibatch(prog, buffer, idx: jax.Array, key: jax.Array) -> dict:
     if prog.cfg.curriculum.hindsight:
-        return her.minibatch(prog, buffer, key)
-    return replay.sample(buffer, key, prog.bob_spec.batch_size)
+        return her.minibatch(prog, buffer, idx, key)
+    return replay.gather(buffer, idx)
