@@ -63,8 +63,9 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
         try:
             out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract)))
         except (ValueError, KeyError) as e:
+            lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]  # orbax lists every differing leaf
             raise CheckpointMismatch(
-                f"{run_dir}: checkpoint {step} does not match this program's state: {e}"
+                f"{run_dir}: checkpoint {step} does not match this program's state: {' '.join(lines[:2])}"
             ) from None
     return out["state"], meta
 

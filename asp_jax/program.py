@@ -53,7 +53,13 @@ class SeedState:
     alice_env_steps: jax.Array  # int32
     evaluations: jax.Array  # int32, evaluations done
     train_freq: jax.Array  # float32, td3.train_freq (traced, so a sweep can vmap over it)
-    demo: Any = None  # replay.ReplayState of Alice's demonstrations (curriculum.demo_buffer), or None
+
+
+@struct.dataclass
+class DemoSeedState(SeedState):
+    """With ``curriculum.demo_buffer`` (a subclass, so other runs' states and checkpoints are unchanged)."""
+
+    demo: replay.ReplayState  # Alice's relabelled trajectories
 
 
 def bob_example(env) -> dict:
@@ -150,17 +156,18 @@ class Program:
         key, k_bob, k_alice = jax.random.split(key, 3)
         alice = self.teacher.init(self, k_alice)
         zero = jnp.zeros((), jnp.int32)
-        return SeedState(
+        cls = DemoSeedState if self.cfg.curriculum.demo_buffer else SeedState
+        demo = {"demo": replay.init(self.cfg.curriculum.demo_buffer_size, bob_example(self.env), check=False)
+                } if self.cfg.curriculum.demo_buffer else {}
+        return cls(
             key=key,
             bob=td3.init(self.bob_spec, k_bob),
             alice=alice,
             buffer=replay.init(self.cfg.td3.buffer_size, bob_example(self.env), check=False,
                                prioritized=self.cfg.td3.prioritized),
-            demo=replay.init(self.cfg.curriculum.demo_buffer_size, bob_example(self.env), check=False)
-            if self.cfg.curriculum.demo_buffer else None,
             window=jnp.full((self.num_envs,), self.cfg.ppo.max_steps, jnp.int32),
             iteration=zero, env_steps=zero, alice_env_steps=zero, evaluations=zero,
-            train_freq=jnp.asarray(self.cfg.td3.train_freq, jnp.float32),
+            train_freq=jnp.asarray(self.cfg.td3.train_freq, jnp.float32), **demo,
         )
 
     # -- one iteration ----------------------------------------------------------------------------
@@ -197,7 +204,8 @@ class Program:
         st, buffer, metrics = teacher.learn(self, st, record, from_alice, res_b, buffer, k_ppo)
 
         # BOB LEARNS FROM HIS REPLAY (minibatches from the teacher: HER relabels)
-        bob, buffer, m_td3 = self._bob_updates(st.bob, buffer, st.demo, k_upd, bob_steps, st.train_freq)
+        bob, buffer, m_td3 = self._bob_updates(st.bob, buffer, getattr(st, "demo", None), k_upd, bob_steps,
+                                               st.train_freq)
         metrics |= {
             "train_success": jnp.mean(res_b.success.astype(jnp.float32)),
             "bob_ep_len": jnp.mean(res_b.length.astype(jnp.float32)),
@@ -232,7 +240,7 @@ class Program:
         t, cur = self.cfg.td3, self.cfg.curriculum
         n = self.bob_spec.batch_size - (cur.demo_batch if demo is not None else 0)
         k_idx, k_rows, k_demo, k_fill = jax.random.split(key, 4)
-        if buffer.priority is None:
+        if not isinstance(buffer, replay.PrioritizedReplayState):
             idx, weight = replay.sample_indices(buffer, k_idx, n), None
         else:
             idx, weight = replay.sample_prioritized(buffer, k_idx, n, t.per_beta, t.per_recent, t.per_recent_window)
@@ -266,7 +274,7 @@ class Program:
         t = self.cfg.td3
 
         # the loops carry only the priorities (None without prioritized replay), not the replay's rows
-        with_tree = lambda tree: buffer.replace(priority=tree)
+        with_tree = lambda tree: buffer if tree is None else buffer.replace(priority=tree)
 
         def reprioritize(tree, idx, td_abs):
             if tree is None:
@@ -289,7 +297,7 @@ class Program:
             # under vmap a batched `ready` makes this a select between the two results, once per iteration
             bob, acc, tree = jax.lax.cond(
                 ready, lambda b, tr: jax.lax.fori_loop(0, n_static // d, block, (b, zeros, tr)),
-                lambda b, tr: (b, zeros, tr), bob, buffer.priority)
+                lambda b, tr: (b, zeros, tr), bob, getattr(buffer, "priority", None))
             n = jnp.where(ready, n_static, 0)
         else:
             n = jnp.where(ready, self._num_updates(bob_steps, train_freq), 0)
@@ -301,7 +309,7 @@ class Program:
                 bob, m = td3.update(self.bob_spec, bob, to_td3_batch(rows), k_u)
                 return bob, add(acc, m), reprioritize(tree, idx, m["td_abs"])
 
-            bob, acc, tree = jax.lax.fori_loop(0, n, body, (bob, zeros, buffer.priority))
+            bob, acc, tree = jax.lax.fori_loop(0, n, body, (bob, zeros, getattr(buffer, "priority", None)))
         per_update = jnp.maximum(n, 1).astype(jnp.float32)
         out = {"td3_critic_loss": acc["critic_loss"] / per_update, "td3_q": acc["q_mean"] / per_update,
                "td3_actor_loss": acc["actor_loss"] / jnp.maximum(acc["actor_updated"], 1.0)}

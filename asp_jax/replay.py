@@ -15,8 +15,8 @@ API (all pure; ``vmap`` over seeds for one buffer per seed):
   ``MemoryError`` and a ``UserError``: the CLI prints it as one line) naming the bytes needed and available.
 
 Prioritized replay (Schaul et al. 2016, proportional; the thesis's proposal of §7.4 and §8, with its bias
-towards the most recent experiences), when ``init(..., prioritized=True)``: ``state.priority`` is a
-``flashbax`` sum tree of leaf values ``p_i^alpha``, new rows get the largest leaf value written so far (as
+towards the most recent experiences), when ``init(..., prioritized=True)``, which returns a
+``PrioritizedReplayState``: its ``priority`` is a ``flashbax`` sum tree of leaf values ``p_i^alpha``, new rows get the largest leaf value written so far (as
 Dopamine), and
 - ``sample_prioritized(state, key, n, beta, recent, window) -> (idx [n], weight [n])``: of the ``n`` rows a
   share ``1 - recent`` is drawn by priority (stratified, as Schaul et al.) and a share ``recent`` uniformly
@@ -52,12 +52,18 @@ class ReplayState:
     data: Any  # pytree, leaves [capacity, ...]
     pos: jax.Array  # int32 scalar: next write row
     size: jax.Array  # int32 scalar: valid rows
-    priority: Any = None  # flashbax SumTreeState of p_i^alpha over the rows, or None (uniform replay)
 
     @property
     def capacity(self) -> int:
         """Rows per buffer. Inside ``vmap`` only: on a stacked [seeds, ...] state this is the seed count."""
         return jax.tree_util.tree_leaves(self.data)[0].shape[0]
+
+
+@struct.dataclass
+class PrioritizedReplayState(ReplayState):
+    """A replay with priorities (a subclass, so a uniform replay's state, and its checkpoints, are unchanged)."""
+
+    priority: Any  # flashbax SumTreeState of p_i^alpha over the rows
 
 
 def memory_bytes(capacity: int, example: Any, seeds: int = 1) -> int:
@@ -105,8 +111,9 @@ def init(capacity: int, example: Any, check: bool = True, prioritized: bool = Fa
     if check:
         check_memory(capacity, example)
     data = jax.tree_util.tree_map(lambda x: jnp.zeros((capacity, *np.shape(x)), x.dtype), example)
-    tree = sum_tree.init(capacity) if prioritized else None
-    return ReplayState(data=data, pos=jnp.int32(0), size=jnp.int32(0), priority=tree)
+    if prioritized:
+        return PrioritizedReplayState(data=data, pos=jnp.int32(0), size=jnp.int32(0), priority=sum_tree.init(capacity))
+    return ReplayState(data=data, pos=jnp.int32(0), size=jnp.int32(0))
 
 
 def _check_batch(state: ReplayState, batch: Any, lead: tuple[int, ...]) -> None:
@@ -134,11 +141,13 @@ def add(state: ReplayState, batch: Any, mask: jax.Array) -> ReplayState:
     data = jax.tree_util.tree_map(
         lambda buf, x: buf.at[dest].set(x.astype(buf.dtype), mode="drop"), state.data, batch
     )
-    tree = state.priority
-    if tree is not None:  # new rows get the largest priority so far; dropped rows index past every leaf
-        leaf = jnp.where(keep, dest, 2**tree.tree_depth)  # past every leaf: ignored
-        tree = sum_tree.set_batch_bincount(tree, leaf, jnp.full(leaf.shape, tree.max_recorded_priority))
-    return ReplayState(data=data, pos=(state.pos + n) % cap, size=jnp.minimum(state.size + n, cap), priority=tree)
+    state = state.replace(data=data, pos=(state.pos + n) % cap, size=jnp.minimum(state.size + n, cap))
+    if isinstance(state, PrioritizedReplayState):  # new rows get the largest priority so far
+        tree = state.priority
+        leaf = jnp.where(keep, dest, 2**tree.tree_depth)  # dropped rows: past every leaf, ignored
+        state = state.replace(priority=sum_tree.set_batch_bincount(tree, leaf, jnp.full(leaf.shape,
+                                                                                        tree.max_recorded_priority)))
+    return state
 
 
 def add_trajectories(state: ReplayState, traj: Any, mask: jax.Array) -> ReplayState:
@@ -190,6 +199,7 @@ def set_priorities(state: ReplayState, idx: jax.Array, td_abs: jax.Array, alpha:
 
 
 __all__ = [
-    "BufferTooLarge", "ReplayState", "add", "add_trajectories", "available_memory_bytes", "check_memory", "gather",
-    "init", "memory_bytes", "sample", "sample_indices", "sample_prioritized", "set_priorities",
+    "BufferTooLarge", "PrioritizedReplayState", "ReplayState", "add", "add_trajectories", "available_memory_bytes",
+    "check_memory", "gather", "init", "memory_bytes", "sample", "sample_indices", "sample_prioritized",
+    "set_priorities",
 ]

@@ -288,7 +288,7 @@ def profile_config(a, path: str, n_devices: int) -> dict:
 
     def sampling(st, key):
         def body(i, acc):
-            rows, _ = prog._sample(st.buffer, st.demo, jax.random.fold_in(key, i))
+            rows, _ = prog._sample(st.buffer, getattr(st, "demo", None), jax.random.fold_in(key, i))
             return acc + jnp.sum(rows["reward"]) + jnp.sum(rows["obs"][:, 0])
         return jax.lax.fori_loop(0, n_per_seed, body, jnp.float32(0.0))
 

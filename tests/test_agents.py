@@ -438,10 +438,10 @@ def test_importance_weights_scale_each_rows_squared_td_error_and_td_abs_is_the_l
 def test_imitation_loss_on_demo_rows_with_the_q_filter():
     """Nair et al. 2018: actor loss + bc_coef sum_demo [Q_1(s, a) > Q_1(s, mu(s))] ||mu(s) - a||^2 / n_demo,
     computed by hand; non-demo rows and filtered rows add nothing; bc_coef 0 is the plain actor step."""
-    state = td3.init(TD3_SPEC, jax.random.PRNGKey(0), PROBE_HYPER | {"bc_coef": 2.0})
+    state = td3.init(TD3_SPEC, jax.random.PRNGKey(0), PROBE_HYPER)
     b = _random_batch(jax.random.PRNGKey(1)).replace(demo=jnp.arange(32) >= 24)  # the last 8 rows are demos
     for q_filter in (True, False):
-        spec = dataclasses.replace(TD3_SPEC, q_filter=q_filter)
+        spec = dataclasses.replace(TD3_SPEC, q_filter=q_filter, bc_coef=2.0)
         _, m = td3.actor_update(spec, state, b)
         mu = spec.actor.apply(state.actor_params, b.obs)
         q_pi = td3.q1(spec, state.critic_params, b.obs, mu)
@@ -450,11 +450,10 @@ def test_imitation_loss_on_demo_rows_with_the_q_filter():
         assert float(m["bc_loss"]) == pytest.approx(bc, rel=1e-5)
         assert float(m["q_filter_kept"]) == pytest.approx(float(jnp.sum(keep)) / 8)
         assert float(m["actor_loss"]) == pytest.approx(-float(jnp.mean(q_pi)) + 2.0 * bc, rel=1e-5)
-    spec = TD3_SPEC
+    spec = TD3_SPEC  # bc_coef 0
     filt_kept = float(td3.actor_update(spec, state, b)[1]["q_filter_kept"])
     assert 0 < filt_kept < 1  # the filter drops some demo rows here (so the test can tell it acts)
-    zero = state.replace(hyper=state.hyper.replace(bc_coef=jnp.float32(0.0)))
-    _close(td3.actor_update(spec, zero, b)[0], td3.actor_update(spec, zero, b.replace(demo=None))[0])
+    _close(td3.actor_update(spec, state, b)[0], td3.actor_update(spec, state, b.replace(demo=None))[0])
 
 
 def test_svpg_direction_by_hand_for_two_particles():

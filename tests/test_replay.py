@@ -144,3 +144,13 @@ def test_prioritized_sampling_never_draws_an_unwritten_row():
     s = add(s, rows([7, 8, 9]), jnp.ones(3, bool))
     idx, _ = replay.sample_prioritized(s, jax.random.PRNGKey(0), 4096, 0.4, 0.3, 50)
     assert set(np.asarray(idx).tolist()) == {0, 1, 2}
+
+
+def test_uniform_replay_keeps_the_fields_its_checkpoints_hold():
+    """Prioritized replay is a subclass, so a uniform replay's state (and every checkpoint written before
+    prioritized replay existed) keeps exactly these fields."""
+    import dataclasses
+
+    assert type(replay.init(4, EX)) is replay.ReplayState
+    assert [f.name for f in dataclasses.fields(replay.ReplayState)] == ["data", "pos", "size"]
+    assert isinstance(replay.init(4, EX, prioritized=True), replay.PrioritizedReplayState)

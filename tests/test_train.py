@@ -109,7 +109,7 @@ def test_every_curriculum_variant_runs(tmp_path, name):
 def test_bob_minibatches_are_relabelled_exactly_with_her_or_hindsight(name, relabels):
     prog = Program.build(tiny(**VARIANTS[name]))
     state = jax.eval_shape(prog.init, np.int32(0))
-    batch, _ = jax.eval_shape(prog._sample, state.buffer, state.demo, jax.random.PRNGKey(0))
+    batch, _ = jax.eval_shape(prog._sample, state.buffer, None, jax.random.PRNGKey(0))
     assert ("relabelled" in batch) == relabels
 
 
@@ -135,6 +135,18 @@ def test_demo_rows_come_last_once_alice_has_demonstrated_and_updates_write_prior
     leaves = np.asarray(st.buffer.priority.nodes[2**st.buffer.priority.tree_depth - 1:])[: int(st.buffer.size)]
     assert int(m["td3_updates"]) > 0 and np.any(leaves != leaves.max())  # updates wrote TD-error priorities
     assert np.isfinite(float(m["td3_bc_loss"])) and 0.0 <= float(m["td3_q_filter_kept"]) <= 1.0
+
+
+def test_seed_state_keeps_the_fields_earlier_checkpoints_hold():
+    """The demonstration buffer lives in a subclass, so every other run's state restores older checkpoints."""
+    from asp_jax.program import DemoSeedState, SeedState
+
+    assert [f.name for f in dataclasses.fields(SeedState)] == [
+        "key", "bob", "alice", "buffer", "window", "iteration", "env_steps", "alice_env_steps", "evaluations",
+        "train_freq"]
+    assert type(jax.eval_shape(Program.build(tiny()).init, np.int32(0))) is SeedState
+    state = jax.eval_shape(Program.build(tiny(**VARIANTS["asp_per_recent_demo_qfilter"])).init, np.int32(0))
+    assert isinstance(state, DemoSeedState)
 
 
 def _chunk_once(cfg, seeds):

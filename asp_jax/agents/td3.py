@@ -29,7 +29,7 @@ Two optional per-row fields of a ``Transition`` (None = off): ``weight``, import
 replay that scale each row's squared TD error (Schaul et al. 2016), the update then reports each row's
 ``td_abs`` = max_i |Q_i(s, a) - y| (the larger twin error, as LAP, Fujimoto et al. 2020) for its new
 priority; and ``demo``, rows from a demonstration buffer, which add an imitation loss to the actor's
-(Nair et al. 2018; the thesis's proposal of §7.4): ``bc_coef x sum_demo f_i ||mu(s_i) - a_i||^2 / n_demo``,
+(Nair et al. 2018; the thesis's proposal of §7.4): ``spec.bc_coef x sum_demo f_i ||mu(s_i) - a_i||^2 / n_demo``,
 with the Q-filter f_i = [Q_1(s_i, a_i) > Q_1(s_i, mu(s_i))] (``spec.q_filter``; else f_i = 1).
 """
 
@@ -74,7 +74,6 @@ class TD3Hyper:
     target_noise_clip: Any = 0.5
     max_grad_norm: Any = 0.0
     action_l2: Any = 0.0
-    bc_coef: Any = 0.0
 
 
 @dataclass(frozen=True)
@@ -88,6 +87,7 @@ class TD3Spec:
     num_critics: int = 2
     target_smoothing: bool = True
     uniform_target_noise: bool = False
+    bc_coef: float = 0.0  # static, so checkpoints of runs before it restore (TD3Hyper's leaves are unchanged)
     q_filter: bool = True
     defaults: TD3Hyper = field(default_factory=TD3Hyper)
 
@@ -122,13 +122,13 @@ def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
         actor_lr=cfg.actor_lr, critic_lr=cfg.critic_lr, gamma=cfg.gamma, tau=cfg.tau,
         expl_noise=cfg.expl_noise, target_noise=cfg.target_noise, target_noise_clip=cfg.target_noise_clip,
         max_grad_norm=getattr(cfg, "max_grad_norm", 0.0), action_l2=getattr(cfg, "action_l2", 0.0),
-        bc_coef=getattr(cfg, "bc_coef", 0.0),
     )
     return TD3Spec(
         obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
         batch_size=cfg.batch_size, policy_delay=1 if ddpg else cfg.policy_delay,
         num_critics=1 if ddpg else 2, target_smoothing=not ddpg,
-        uniform_target_noise=cfg.uniform_target_noise, q_filter=getattr(cfg, "q_filter", True), defaults=defaults,
+        uniform_target_noise=cfg.uniform_target_noise, bc_coef=getattr(cfg, "bc_coef", 0.0),
+        q_filter=getattr(cfg, "q_filter", True), defaults=defaults,
     )
 
 
@@ -224,7 +224,7 @@ def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, 
             keep &= jax.lax.stop_gradient(q1(spec, state.critic_params, b.obs, b.action) > q_pi)
         n_demo = jnp.maximum(jnp.sum(b.demo.astype(jnp.float32)), 1.0)
         bc = jnp.sum(jnp.where(keep, jnp.sum((a - b.action) ** 2, axis=-1), 0.0)) / n_demo
-        return loss + h.bc_coef * bc, {"bc_loss": bc, "q_filter_kept": jnp.sum(keep) / n_demo}
+        return loss + spec.bc_coef * bc, {"bc_loss": bc, "q_filter_kept": jnp.sum(keep) / n_demo}
 
     (a_loss, aux), a_grads = jax.value_and_grad(actor_loss, has_aux=True)(state.actor_params)
     actor_params, actor_opt, _ = common.apply_adam(
