@@ -16,8 +16,8 @@ API (all pure; ``vmap`` over seeds for one buffer per seed):
 
 Prioritized replay (Schaul et al. 2016, proportional; the thesis's proposal of §7.4 and §8, with its bias
 towards the most recent experiences), when ``init(..., prioritized=True)``, which returns a
-``PrioritizedReplayState``: its ``priority`` is a ``flashbax`` sum tree of leaf values ``p_i^alpha``, new rows get the largest leaf value written so far (as
-Dopamine), and
+``PrioritizedReplayState``: its ``priority`` is a ``flashbax`` sum tree of leaf values ``p_i^alpha``, new
+rows get the largest leaf value written so far (as Dopamine), and
 - ``sample_prioritized(state, key, n, beta, recent, window) -> (idx [n], weight [n])``: of the ``n`` rows a
   share ``1 - recent`` is drawn by priority (stratified, as Schaul et al.) and a share ``recent`` uniformly
   from the ``window`` newest rows, so row i has probability
