@@ -22,7 +22,7 @@ target-space goal every ``random_goal_every``-th episode (§7.3.4; that slot's t
 Alice's update and of BC); ``learn`` is Algorithm 1's end: Alice's reward (§6.3), her PPO update on
 ``(0, ..., 0, r_A)``, dynamic windowing (eq. 6.2) and behavioural cloning (§6.4.2): the relabelled
 trajectories go into Bob's replay, or with ``curriculum.demo_buffer`` into his demonstration buffer
-(``SeedState.demo``; the thesis's proposal of §7.4), of which the program mixes ``demo_batch`` rows into
+(``program.DemoSeedState.demo``; the thesis's proposal of §7.4), of which the program mixes ``demo_batch`` rows into
 each of Bob's minibatches for the imitation loss of ``td3``.
 
 Vectorised vs thesis-faithful (issue 18; ``curriculum.alice_updates``, ``window_per``, ``stop_step``): by
@@ -214,19 +214,19 @@ def propose(prog, st, inits, random_goals, reset_keys, key):
     cur = cfg.curriculum
     s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
     window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
-    episode = lambda act, s, w, k: alice_episode(env, act, s, cfg.ppo.max_steps, w, key=k, **stop_rule(cur))
+    play = lambda act, s, w, k: alice_episode(env, act, s, cfg.ppo.max_steps, w, key=k, **stop_rule(cur))
     keys = jax.random.split(key, B)
     if cur.alices == "svpg":  # every Alice plays her slots
         alice_id = alice = None
         per_slot = jax.tree.map(lambda x: x[slot_owners(B, cur.num_alices)], st.alice)
         traj_a, t_a, g_alice = jax.vmap(
-            lambda a, s, w, k: episode(lambda o, kk: ppo.act(prog.alice_spec, a, o, kk), s, w, k)
+            lambda a, s, w, k: play(lambda o, kk: ppo.act(prog.alice_spec, a, o, kk), s, w, k)
         )(per_slot, s0, window, keys)
     else:  # Alice iteration mod num_alices plays every slot
         alice_id = st.iteration % cur.num_alices
         alice = jax.tree.map(lambda x: x[alice_id], st.alice)
         act_a = lambda o, k: ppo.act(prog.alice_spec, alice, o, k)
-        traj_a, t_a, g_alice = jax.vmap(lambda s, w, k: episode(act_a, s, w, k))(s0, window, keys)
+        traj_a, t_a, g_alice = jax.vmap(lambda s, w, k: play(act_a, s, w, k))(s0, window, keys)
     episode = st.iteration * B + jnp.arange(B) + 1  # per seed, from 1
     if cur.random_goal_every > 0:
         from_alice = episode % cur.random_goal_every != 0
