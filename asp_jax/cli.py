@@ -5,6 +5,7 @@ continues a run from its last checkpoint. ``config`` validates and prints a reso
 lists environments; ``eval``, ``plot`` and ``render`` read run directories.
 
 User errors (bad config, unreadable file, mismatched checkpoint) print one line to stderr and exit 2.
+Ctrl-C prints one line and exits 130 at once (``console``).
 
 The commands import the package's modules when they run, not here: ``--devices`` and ``--coordinator``
 must reach XLA before anything touches jax's backends, and ``asp-jax config`` / ``--help`` stay fast.
@@ -13,6 +14,7 @@ must reach XLA before anything touches jax's backends, and ``asp-jax config`` / 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -342,5 +344,17 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def console() -> None:
+    """The ``asp-jax`` command: ``main``, then exit with its code. After Ctrl-C (code 130) it leaves at once by
+    ``os._exit``: a normal interpreter exit waits for the compiled chunk still running in XLA's threads (minutes on
+    the UR3e). Nothing saved is lost: the run directory's files and checkpoints are written atomically."""
+    code = main()
+    if code == 130:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    console()

@@ -252,3 +252,25 @@ def test_corrupt_run_file_is_one_line(case, command, run_dir, tmp_path, capsys):
     err = _one_line_error(cli.main(COMMANDS[command](run)), capsys)
     assert name in err
     assert {f: (run / f).read_bytes() for f in before} == before  # nothing rewritten
+
+
+def test_ctrl_c_exits_at_once_while_a_compiled_computation_still_runs():
+    """``asp-jax`` (``cli.console``) after Ctrl-C: exit code 130 without waiting for XLA. The process here has
+    dispatched a computation that never ends (a loop whose condition stays true), so a normal interpreter
+    exit would wait forever and only the hang guard would end the test."""
+    import subprocess
+    import sys
+
+    from tests._tiny import HANG_GUARD_S
+
+    code = (
+        "import jax, jax.numpy as jnp\n"
+        "from asp_jax import cli\n"
+        "forever = jax.jit(lambda x: jax.lax.while_loop(lambda v: v[0] > -1.0, lambda v: v + 1.0, x))\n"
+        "pending = forever(jnp.zeros(4096))  # dispatched asynchronously (a scalar one would run inline)\n"
+        "cli.main = lambda: (print('asp-jax: interrupted', flush=True), 130)[1]\n"
+        "cli.console()\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=HANG_GUARD_S)
+    assert proc.returncode == 130, proc.stderr[-2000:]
+    assert "interrupted" in proc.stdout
