@@ -2,7 +2,9 @@
 # The test suite, in one process; tests compile at XLA's backend optimisation level 0 (tests/_xla.py). With an
 # empty compilation cache on 2 idle AMD EPYC cores, 2026-12-17: 17 min 42 s wall / 20 min CPU (277 passed), against
 # 36 min wall / 67 min CPU for two pytest-xdist workers at the default level (JAX already uses both cores, so
-# xdist does not pay). Extra arguments go to pytest.
+# xdist does not pay). Two xdist workers (--dist loadscope) at level 0 do not pay either: 17 min 18 s wall /
+# 32 min CPU for 299 tests on the same idle cores, empty cache, 2026-12-17 (1.6x the CPU for ~the same wall
+# time per test). Extra arguments go to pytest.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x .venv/bin/python ] && . .venv/bin/activate

@@ -26,8 +26,7 @@ NUMERIC = ("eval_success", "train_success", "alice_ep_len", "td3_critic_loss", "
 
 
 def _env(tmp_path: Path) -> dict:
-    env = dict(os.environ)
-    env["JAX_COMPILATION_CACHE_DIR"] = str(Path(__file__).parent.parent / ".jax_cache")
+    env = dict(os.environ)  # with the suite's compilation cache (conftest.py)
     env["XLA_FLAGS"] = TEST_XLA_FLAGS  # not the parent's: each child sets its own device count
     return env
 
