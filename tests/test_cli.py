@@ -3,12 +3,15 @@
 import csv
 import json
 import shutil
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 from PIL import Image
 
 from asp_jax import cli, policy
+from tests._tiny import HANG_GUARD_S
 
 TINY = """
 name: tiny_cli
@@ -258,11 +261,6 @@ def test_ctrl_c_exits_at_once_while_a_compiled_computation_still_runs():
     """``asp-jax`` (``cli.console``) after Ctrl-C: exit code 130 without waiting for XLA. The process here has
     dispatched a computation that never ends (a loop whose condition stays true), so a normal interpreter
     exit would wait forever and only the hang guard would end the test."""
-    import subprocess
-    import sys
-
-    from tests._tiny import HANG_GUARD_S
-
     code = (
         "import jax, jax.numpy as jnp\n"
         "from asp_jax import cli\n"
