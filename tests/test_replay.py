@@ -1,5 +1,7 @@
 """Ring buffer: masking, compaction, contiguity of trajectories, wrap-around, sampling, memory check."""
 
+import dataclasses
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -149,8 +151,6 @@ def test_prioritized_sampling_never_draws_an_unwritten_row():
 def test_uniform_replay_keeps_the_fields_its_checkpoints_hold():
     """Prioritized replay is a subclass, so a uniform replay's state (and every checkpoint written before
     prioritized replay existed) keeps exactly these fields."""
-    import dataclasses
-
     assert type(replay.init(4, EX)) is replay.ReplayState
     assert [f.name for f in dataclasses.fields(replay.ReplayState)] == ["data", "pos", "size"]
     assert isinstance(replay.init(4, EX, prioritized=True), replay.PrioritizedReplayState)

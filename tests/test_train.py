@@ -11,7 +11,7 @@ import pytest
 
 from asp_jax import config as C
 from asp_jax import train
-from asp_jax.program import Program
+from asp_jax.program import DemoSeedState, Program, SeedState
 from tests._tiny import TINY
 
 
@@ -139,8 +139,6 @@ def test_demo_rows_come_last_once_alice_has_demonstrated_and_updates_write_prior
 
 def test_seed_state_keeps_the_fields_earlier_checkpoints_hold():
     """The demonstration buffer lives in a subclass, so every other run's state restores older checkpoints."""
-    from asp_jax.program import DemoSeedState, SeedState
-
     assert [f.name for f in dataclasses.fields(SeedState)] == [
         "key", "bob", "alice", "buffer", "window", "iteration", "env_steps", "alice_env_steps", "evaluations",
         "train_freq"]
