@@ -62,6 +62,11 @@ class DemoSeedState(SeedState):
     demo: replay.ReplayState  # Alice's relabelled trajectories
 
 
+def demo_of(st: SeedState) -> replay.ReplayState | None:
+    """The state's demonstration buffer, or None for a run without one."""
+    return st.demo if isinstance(st, DemoSeedState) else None
+
+
 def bob_example(env) -> dict:
     """One row of Bob's replay: raw obs and goal kept apart so HER can swap the goal."""
     f = jnp.float32
@@ -156,9 +161,9 @@ class Program:
         key, k_bob, k_alice = jax.random.split(key, 3)
         alice = self.teacher.init(self, k_alice)
         zero = jnp.zeros((), jnp.int32)
-        cls = DemoSeedState if self.cfg.curriculum.demo_buffer else SeedState
-        demo = {"demo": replay.init(self.cfg.curriculum.demo_buffer_size, bob_example(self.env), check=False)
-                } if self.cfg.curriculum.demo_buffer else {}
+        cur = self.cfg.curriculum
+        cls, demo = (DemoSeedState, {"demo": replay.init(cur.demo_buffer_size, bob_example(self.env), check=False)}
+                     ) if cur.demo_buffer else (SeedState, {})
         return cls(
             key=key,
             bob=td3.init(self.bob_spec, k_bob),
@@ -204,7 +209,7 @@ class Program:
         st, buffer, metrics = teacher.learn(self, st, record, from_alice, res_b, buffer, k_ppo)
 
         # BOB LEARNS FROM HIS REPLAY (minibatches from the teacher: HER relabels)
-        bob, buffer, m_td3 = self._bob_updates(st.bob, buffer, getattr(st, "demo", None), k_upd, bob_steps,
+        bob, buffer, m_td3 = self.bob_updates(st.bob, buffer, demo_of(st), k_upd, bob_steps,
                                                st.train_freq)
         metrics |= {
             "train_success": jnp.mean(res_b.success.astype(jnp.float32)),
@@ -224,7 +229,7 @@ class Program:
     def static_updates(self) -> int | None:
         """Bob's updates per iteration when they are a fixed multiple of the policy delay (``episode``
         unit, ``train_freq`` not traced per seed): then every seed's update count stays a multiple of the
-        delay, the delay's phase is known statically and ``_bob_updates`` runs ``td3.update_block``s.
+        delay, the delay's phase is known statically and ``bob_updates`` runs ``td3.update_block``s.
         None otherwise (the general loop)."""
         t = self.cfg.td3
         if t.train_freq_unit != "episode" or self.traced_train_freq:
@@ -232,7 +237,7 @@ class Program:
         n = int(np.round(np.float32(t.train_freq) * np.float32(self.cfg.train.updates_ratio) * np.int32(self.num_envs)))
         return n if n % self.bob_spec.policy_delay == 0 else None
 
-    def _sample(self, buffer, demo, key: jax.Array) -> tuple[dict, jax.Array]:
+    def sample_minibatch(self, buffer, demo, key: jax.Array) -> tuple[dict, jax.Array]:
         """Bob's minibatch of one update and the replay rows it drew: rows of his replay drawn uniformly or by
         priority (with their importance weights, ``replay.sample_prioritized``), made a minibatch by the
         teacher (HER relabels), and with a demonstration buffer its ``demo_batch`` rows last (rows of his
@@ -259,7 +264,7 @@ class Program:
             demo_rows["weight"] = jnp.ones((m,), jnp.float32)
         return {k: jnp.concatenate([rows[k], demo_rows[k]]) for k in demo_rows}, idx
 
-    def _bob_updates(self, bob, buffer, demo, key: jax.Array, bob_steps: jax.Array,
+    def bob_updates(self, bob, buffer, demo, key: jax.Array, bob_steps: jax.Array,
                      train_freq: jax.Array) -> tuple[Any, Any, dict]:
         """Update i of an iteration samples with ``fold_in(key, i)`` in both loops, so they train alike. With
         prioritized replay each update writes its rows' TD errors as their new priorities (a block of
@@ -288,7 +293,7 @@ class Program:
             def block(j, carry):
                 bob, acc, tree = carry
                 keys = [sample(j * d + r) for r in range(d)]
-                drawn = [self._sample(with_tree(tree), demo, k_s) for k_s, _ in keys]
+                drawn = [self.sample_minibatch(with_tree(tree), demo, k_s) for k_s, _ in keys]
                 bob, m = td3.update_block(self.bob_spec, bob, [to_td3_batch(r) for r, _ in drawn],
                                           [k for _, k in keys])
                 tree = reprioritize(tree, jnp.stack([i for _, i in drawn]), m["td_abs"])
@@ -305,7 +310,7 @@ class Program:
             def body(i, carry):
                 bob, acc, tree = carry
                 k_s, k_u = sample(i)
-                rows, idx = self._sample(with_tree(tree), demo, k_s)
+                rows, idx = self.sample_minibatch(with_tree(tree), demo, k_s)
                 bob, m = td3.update(self.bob_spec, bob, to_td3_batch(rows), k_u)
                 return bob, add(acc, m), reprioritize(tree, idx, m["td_abs"])
 

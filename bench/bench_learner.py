@@ -7,7 +7,7 @@
     the sparse UR3e configs; [512, 512] at batch 128, as the dense ones), on a buffer of random rows:
     - ``bare``: ``td3.update_many`` (a ``lax.scan`` of ``td3.update`` on uniform minibatches), one seed on
       one device: the reference, a plain TD3 loop as any JAX TD3 would write it;
-    - ``program``: the training program's own update phase (``Program._bob_updates``, HER sampling of the
+    - ``program``: the training program's own update phase (``Program.bob_updates``, HER sampling of the
       UR3e config included) for S seeds under ``vmap``, both of its loops (``block``: the static
       ``td3.update_block`` loop the UR3e configs use; ``general``: the loop with a traced update count
       and ``td3.update``'s ``lax.cond`` delay, used for ``train_freq_unit: step`` and sweeps over
@@ -129,7 +129,7 @@ def filled_buffer(prog, key):
 
 
 def program_updates(prog, devices: int, emitters: bool, repeats: int) -> dict:
-    """Updates/s of ``prog._bob_updates`` for all its seeds, the seed axis over ``devices`` devices."""
+    """Updates/s of ``prog.bob_updates`` for all its seeds, the seed axis over ``devices`` devices."""
     import jax
     import jax.numpy as jnp
 
@@ -152,7 +152,7 @@ def program_updates(prog, devices: int, emitters: bool, repeats: int) -> dict:
     freq = jnp.full((S,), prog.cfg.td3.train_freq, jnp.float32)
 
     def phase(b, buffer, key, n_steps, f):
-        b, _, m = prog._bob_updates(b, buffer, None, key, n_steps, f)
+        b, _, m = prog.bob_updates(b, buffer, None, key, n_steps, f)
         return b, m["td3_updates"]
 
     fn = jax.vmap(phase)
@@ -275,7 +275,7 @@ def profile_config(a, path: str, n_devices: int) -> dict:
     import jax.numpy as jnp
 
     from asp_jax import config as C
-    from asp_jax import train
+    from asp_jax import program, train
     from asp_jax.agents import ppo
 
     cfg = C.load(path, QUICK_PROFILE if a.quick else [])
@@ -288,7 +288,7 @@ def profile_config(a, path: str, n_devices: int) -> dict:
 
     def sampling(st, key):
         def body(i, acc):
-            rows, _ = prog._sample(st.buffer, getattr(st, "demo", None), jax.random.fold_in(key, i))
+            rows, _ = prog.sample_minibatch(st.buffer, program.demo_of(st), jax.random.fold_in(key, i))
             return acc + jnp.sum(rows["reward"]) + jnp.sum(rows["obs"][:, 0])
         return jax.lax.fori_loop(0, n_per_seed, body, jnp.float32(0.0))
 

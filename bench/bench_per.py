@@ -1,4 +1,4 @@
-"""What prioritized replay costs Bob: one iteration's update phase (``Program._bob_updates``, 1,500 updates) of
+"""What prioritized replay costs Bob: one iteration's update phase (``Program.bob_updates``, 1,500 updates) of
 ``configs/ur3e_sparse_asp.yaml`` against ``configs/ur3e_sparse_asp_per.yaml`` (the same config with prioritized
 replay and the recency bias), one seed on a full buffer of random rows, the two timed in alternation.
 
@@ -38,7 +38,7 @@ def update_phase(config: str):
     bob = jax.jit(lambda k: td3.init(prog.bob_spec, k))(key)
     buf = jax.jit(lambda k: filled_buffer(prog, k))(key)
     steps, freq = jnp.int32(1000), jnp.float32(cfg.td3.train_freq)
-    f = jax.jit(lambda b, buf, k: prog._bob_updates(b, buf, None, k, steps, freq))
+    f = jax.jit(lambda b, buf, k: prog.bob_updates(b, buf, None, k, steps, freq))
     n = int(jax.block_until_ready(f(bob, buf, key))[2]["td3_updates"])
     return (lambda i: jax.block_until_ready(f(bob, buf, jax.random.PRNGKey(i)))), n
 

@@ -109,7 +109,7 @@ def test_every_curriculum_variant_runs(tmp_path, name):
 def test_bob_minibatches_are_relabelled_exactly_with_her_or_hindsight(name, relabels):
     prog = Program.build(tiny(**VARIANTS[name]))
     state = jax.eval_shape(prog.init, np.int32(0))
-    batch, _ = jax.eval_shape(prog._sample, state.buffer, None, jax.random.PRNGKey(0))
+    batch, _ = jax.eval_shape(prog.sample_minibatch, state.buffer, None, jax.random.PRNGKey(0))
     assert ("relabelled" in batch) == relabels
 
 
@@ -120,13 +120,13 @@ def test_demo_rows_come_last_once_alice_has_demonstrated_and_updates_write_prior
     write new priorities (every row starts at the largest, 1)."""
     prog = Program.build(tiny(**VARIANTS["asp_per_recent_demo_qfilter"]))
     st = jax.jit(prog.init)(np.int32(0))
-    rows, idx = jax.jit(prog._sample)(st.buffer, st.demo, jax.random.PRNGKey(0))
+    rows, idx = jax.jit(prog.sample_minibatch)(st.buffer, st.demo, jax.random.PRNGKey(0))
     assert rows["obs"].shape[0] == 16 and idx.shape == (12,) and not bool(jnp.any(rows["demo"]))
     step = jax.jit(prog.iteration)
     for _ in range(6):
         st, m = step(st)
     assert int(st.demo.size) > 0 and int(st.buffer.size) > 0  # Bob's sparse-reward failures give demos
-    rows, idx = jax.jit(prog._sample)(st.buffer, st.demo, jax.random.PRNGKey(1))
+    rows, idx = jax.jit(prog.sample_minibatch)(st.buffer, st.demo, jax.random.PRNGKey(1))
     np.testing.assert_array_equal(rows["demo"], np.arange(16) >= 12)
     np.testing.assert_array_equal(rows["weight"][12:], 1.0)
     assert float(jnp.max(rows["weight"])) == pytest.approx(1.0)
