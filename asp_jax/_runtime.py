@@ -159,4 +159,9 @@ def fusion_emitters_disabled() -> bool:
     return f"{FUSION_FLAG}=false" in os.environ.get("XLA_FLAGS", "")
 
 
+def compile_time_first() -> bool:
+    """``XLA_FLAGS`` asks for backend optimisation level 0: whoever set it wants short compiles (the tests)."""
+    return "--xla_backend_optimization_level=0" in os.environ.get("XLA_FLAGS", "").split()
+
+
 configure_xla_flags()

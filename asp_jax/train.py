@@ -192,13 +192,16 @@ def compiler_options(cfg: C.Config) -> dict:
     """Per-program XLA options. On CPU, the fusion emitters make MJX's step ~100x slower under ``vmap``
     (``asp_jax._runtime`` turns them off process-wide) but the learners' updates ~1.4x faster and the
     UR3e's ``fast`` chain physics only ~1.3x slower, so ``auto`` enables them for every program but the
-    UR3e with ``env.physics: mjx`` (measured: bench/README.md, "Bob's learner"). Where jaxlib no longer
-    has the option (0.11 and later), there is nothing to choose."""
+    UR3e with ``env.physics: mjx`` (measured: bench/README.md, "Bob's learner"), and for none where
+    ``XLA_FLAGS`` sets backend optimisation level 0 (chosen for short compiles, as the tests do: the tiny
+    ASP program compiles in 30 s instead of 48 s without them, AMD EPYC, 2 loaded cores). Where jaxlib
+    no longer has the option (0.11 and later), there is nothing to choose."""
     if jax.default_backend() != "cpu" or not _runtime.fusion_emitters_option_known():
         return {}
     mode = cfg.train.cpu_fusion_emitters
     if mode == "auto":
-        mode = "disabled" if cfg.env.name == "ur3e" and cfg.env.physics == "mjx" else "enabled"
+        mjx = cfg.env.name == "ur3e" and cfg.env.physics == "mjx"
+        mode = "disabled" if mjx or _runtime.compile_time_first() else "enabled"
     return {"xla_cpu_use_fusion_emitters": mode == "enabled"}
 
 

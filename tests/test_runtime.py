@@ -8,7 +8,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from asp_jax import _runtime
+from asp_jax import _runtime, train
+from asp_jax import config as C
 from tests._tiny import HANG_GUARD_S
 
 _COMPILED_AS = (
@@ -77,3 +78,19 @@ def test_vmapped_orthogonal_init_with_several_seeds_does_not_hang():
     env = dict(os.environ, JAX_COMPILATION_CACHE_DIR="")
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert out.returncode == 0 and out.stdout.strip().endswith("ok"), out.stderr[-2000:]
+
+
+def test_auto_fusion_emitters_follow_the_physics_and_the_optimisation_level(monkeypatch):
+    """``train.cpu_fusion_emitters: auto``: off for MJX, on otherwise, and off for every program where
+    ``XLA_FLAGS`` asks for optimisation level 0 (as the tests do); an explicit choice always wins."""
+    if not _runtime.fusion_emitters_option_known():
+        assert train.compiler_options(C.from_dict({})) == {}
+        return
+    pm = C.from_dict({"env": {"name": "pointmass", "dim": 1}})
+    mjx = C.from_dict({"env": {"name": "ur3e", "physics": "mjx"}})
+    on = C.from_dict({"env": {"name": "pointmass", "dim": 1}, "train": {"cpu_fusion_emitters": "enabled"}})
+    emitters = lambda cfg: train.compiler_options(cfg)["xla_cpu_use_fusion_emitters"]
+    monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_use_fusion_emitters=false")
+    assert (emitters(pm), emitters(mjx), emitters(on)) == (True, False, True)
+    monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_use_fusion_emitters=false --xla_backend_optimization_level=0")
+    assert (emitters(pm), emitters(mjx), emitters(on)) == (False, False, True)
