@@ -160,7 +160,10 @@ def test_vmapped_seed_equals_single_run():
     both, out_both = _chunk_once(cfg, [3, 4])
     one, out_one = _chunk_once(cfg, [4])
     pick = lambda tree, i: jax.tree.map(lambda x: np.asarray(x[i]), tree)
-    np.testing.assert_array_equal(pick(out_both["iter"]["goal"], 1), pick(out_one["iter"]["goal"], 0))
+    # not bitwise: XLA may vectorise a batch of 2 and of 1 differently (1 ulp in one goal coordinate seen
+    # with the CPU fusion emitters off)
+    np.testing.assert_allclose(pick(out_both["iter"]["goal"], 1), pick(out_one["iter"]["goal"], 0), rtol=1e-6,
+                               atol=1e-6)
     for a, b in zip(jax.tree.leaves(pick(both.bob, 1)), jax.tree.leaves(pick(one.bob, 0))):
         np.testing.assert_allclose(a, b, rtol=2e-4, atol=2e-5)
     for a, b in zip(jax.tree.leaves(pick(both.alice, 1)), jax.tree.leaves(pick(one.alice, 0))):
