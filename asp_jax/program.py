@@ -209,8 +209,7 @@ class Program:
         st, buffer, metrics = teacher.learn(self, st, record, from_alice, res_b, buffer, k_ppo)
 
         # BOB LEARNS FROM HIS REPLAY (minibatches from the teacher: HER relabels)
-        bob, buffer, m_td3 = self.bob_updates(st.bob, buffer, demo_of(st), k_upd, bob_steps,
-                                               st.train_freq)
+        bob, buffer, m_td3 = self.bob_updates(st.bob, buffer, demo_of(st), k_upd, bob_steps, st.train_freq)
         metrics |= {
             "train_success": jnp.mean(res_b.success.astype(jnp.float32)),
             "bob_ep_len": jnp.mean(res_b.length.astype(jnp.float32)),
@@ -265,7 +264,7 @@ class Program:
         return {k: jnp.concatenate([rows[k], demo_rows[k]]) for k in demo_rows}, idx
 
     def bob_updates(self, bob, buffer, demo, key: jax.Array, bob_steps: jax.Array,
-                     train_freq: jax.Array) -> tuple[Any, Any, dict]:
+                    train_freq: jax.Array) -> tuple[Any, Any, dict]:
         """Update i of an iteration samples with ``fold_in(key, i)`` in both loops, so they train alike. With
         prioritized replay each update writes its rows' TD errors as their new priorities (a block of
         ``update_block``: after the block), so the buffer comes back with its new priorities."""

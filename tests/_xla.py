@@ -4,7 +4,10 @@ The tests compile dozens of tiny programs whose run time is milliseconds: LLVM's
 most of their compile time, so the tests compile at XLA's backend optimisation level 0 (measured on the
 tiny ASP program, AMD EPYC, 2 cores: its init 55.6 s -> 4.4 s, its chunk 40.7 s -> 20.1 s). The program's
 operations and their semantics are the same; float results may differ in the last bit (instruction
-selection), and every comparison in the suite is between programs compiled the same way.
+selection), and every comparison in the suite is between programs compiled the same way. At that level
+``train.cpu_fusion_emitters: auto`` also leaves XLA's CPU fusion emitters off (``train.compiler_options``):
+the tiny ASP chunk then compiles in ~30 s instead of ~48 s (2 loaded cores), and the ten curriculum-variant
+tests of test_train.py take 888 s instead of 1,061 s (same load, load average ~4.7).
 """
 
 TEST_XLA_FLAGS = "--xla_backend_optimization_level=0"
