@@ -4,8 +4,9 @@
 # 36 min wall / 67 min CPU for two pytest-xdist workers at the default level (JAX already uses both cores, so
 # xdist does not pay). Two xdist workers (--dist loadscope) at level 0 do not pay either: 17 min 18 s wall /
 # 32 min CPU for 299 tests on the same idle cores, empty cache, 2026-12-17 (1.6x the CPU for ~the same wall
-# time per test). Since then the fusion emitters are off at level 0 too (tests/_xla.py): 300 tests in 28 min 48 s
-# while a 1-seed UR3e run shared the cores (load 3-4), no idle measurement yet. Extra arguments go to pytest.
+# time per test). Since then the fusion emitters are off at level 0 too (tests/_xla.py): 301 tests in 28 min 48 s
+# (299 passed, 1 failed: a bitwise check, since made a 1e-6 one) while a 1-seed UR3e run shared the cores
+# (load 3-4); no idle measurement yet. Extra arguments go to pytest.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x .venv/bin/python ] && . .venv/bin/activate
