@@ -161,9 +161,9 @@ class Program:
         key, k_bob, k_alice = jax.random.split(key, 3)
         alice = self.teacher.init(self, k_alice)
         zero = jnp.zeros((), jnp.int32)
-        cur = self.cfg.curriculum
-        cls, demo = (DemoSeedState, {"demo": replay.init(cur.demo_buffer_size, bob_example(self.env), check=False)}
-                     ) if cur.demo_buffer else (SeedState, {})
+        cur, cls, demo = self.cfg.curriculum, SeedState, {}
+        if cur.demo_buffer:
+            cls, demo = DemoSeedState, {"demo": replay.init(cur.demo_buffer_size, bob_example(self.env), check=False)}
         return cls(
             key=key,
             bob=td3.init(self.bob_spec, k_bob),
