@@ -38,13 +38,14 @@ class GoalGrid:
         return int(self.target.sum())
 
 
-def cell_index(grid: GoalGrid, goals: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """(flat cell index, inside the box) of goals [..., goal_dim]; outside goals get index 0."""
+def cell_index(grid: GoalGrid, goals: jax.Array, xp=jnp) -> tuple[jax.Array, jax.Array]:
+    """(flat cell index, inside the box) of goals [..., goal_dim]; outside goals get index 0. ``xp``: jax.numpy
+    in the program, numpy for the grid's own target cells (no op-by-op dispatch while a program is built)."""
     x = (goals - grid.lo) / (grid.hi - grid.lo) * grid.cells
-    idx = jnp.floor(x).astype(jnp.int32)
-    inside = jnp.all((idx >= 0) & (idx < grid.cells), axis=-1)
-    flat = jnp.ravel_multi_index(tuple(jnp.moveaxis(idx, -1, 0)), (grid.cells,) * idx.shape[-1], mode="clip")
-    return jnp.where(inside, flat, 0), inside
+    idx = xp.floor(x).astype(np.int32)
+    inside = xp.all((idx >= 0) & (idx < grid.cells), axis=-1)
+    flat = xp.ravel_multi_index(tuple(xp.moveaxis(idx, -1, 0)), (grid.cells,) * idx.shape[-1], mode="clip")
+    return xp.where(inside, flat, 0), inside
 
 
 def goal_grid(env, cells: int, seed: int = 0) -> GoalGrid:
@@ -55,7 +56,7 @@ def goal_grid(env, cells: int, seed: int = 0) -> GoalGrid:
     pad = 1e-6 * np.maximum(hi - lo, 1e-6)  # the largest draw falls inside the last cell
     grid = GoalGrid(lo=(lo - pad).astype(np.float32), hi=(hi + pad).astype(np.float32), cells=int(cells),
                     target=np.zeros(int(cells) ** g.shape[1], bool))
-    flat, inside = (np.asarray(a) for a in cell_index(grid, jnp.asarray(g, jnp.float32)))
+    flat, inside = cell_index(grid, g.astype(np.float32), xp=np)
     grid.target[flat[inside]] = True
     return grid
 

@@ -41,8 +41,16 @@ def test_coverage_entropy_and_alice_success_by_hand():
 
 
 def test_cell_index_is_row_major_and_flags_goals_outside():
-    flat, inside = diversity.cell_index(_grid(), jnp.asarray([[0.1, 0.9], [0.9, 0.1], [-0.1, 0.5]]))
-    assert np.asarray(flat).tolist() == [1, 2, 0] and np.asarray(inside).tolist() == [True, True, False]
+    goals = np.asarray([[0.1, 0.9], [0.9, 0.1], [-0.1, 0.5]], np.float32)
+    for xp in (jnp, np):  # the program's and the grid's own (NumPy) target cells
+        flat, inside = diversity.cell_index(_grid(), xp.asarray(goals), xp=xp)
+        assert np.asarray(flat).tolist() == [1, 2, 0] and np.asarray(inside).tolist() == [True, True, False]
+    # and the same cells for goals on and next to the cell edges
+    g = np.random.default_rng(0).choice(np.linspace(-0.25, 1.25, 13, dtype=np.float32), size=(200, 2))
+    g[:50] = np.nextafter(g[:50], np.float32(1))
+    a, b = diversity.cell_index(_grid(), jnp.asarray(g)), diversity.cell_index(_grid(), g, xp=np)
+    np.testing.assert_array_equal(np.asarray(a[0]), b[0])
+    np.testing.assert_array_equal(np.asarray(a[1]), b[1])
 
 
 def test_target_cells_of_the_envs():

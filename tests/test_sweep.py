@@ -118,8 +118,8 @@ def test_time_objective_grid_of_a_space_file(tmp_path):
     b = _strip(rundir.read_rows(tmp_path / "sw" / "group_2"))
     np.testing.assert_equal(a, b)  # NaN columns (no Alice) compare equal here
 
-    # a budget stops each trial after its first chunk
-    s = sweep.run(base, tmp_path / "sw2", trials=1, space_name=str(space), grid=True, seeds_per_trial=1,
+    # a budget stops each trial after its first chunk (the programs above again: compilation cache hits)
+    s = sweep.run(base, tmp_path / "sw2", trials=1, space_name=str(space), grid=True, seeds_per_trial=2,
                   objective="time", target=1.0, budget_s=1e-6, progress=False)
     assert {r["episodes"] for r in s["results"]} == {8}
 

@@ -266,7 +266,7 @@ def test_nan_action_and_nan_physics(env, fns):
 
 
 def test_vmap_equals_python_loop(env, fns):
-    B = 3
+    B = 8  # the batch size of the other vstep tests: one compile of vreset/vstep for the module
     keys = jax.random.split(jax.random.PRNGKey(7), B)
     inits = jax.vmap(env.sample_init)(keys)
     acts = jax.random.uniform(jax.random.PRNGKey(8), (4, B, 5), minval=-1, maxval=1)
