@@ -32,7 +32,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
-from asp_jax.rundir import read_config_dict, read_curriculum, read_metrics_table, without_seed_ids
+from asp_jax.rundir import TABLE_COLUMNS, read_config_dict, read_curriculum, read_metrics_table, without_seed_ids
 
 SMOOTH = 5  # evaluations in the moving average (thesis)
 REACHED, MISSED = "#1a9641", "#d7191c"
@@ -378,31 +378,34 @@ def plot_runs(run_dirs: list[Path], out_dir: Path, *, curriculum_seed: int = 0,
     return [p for p in written if p is not None]
 
 
-def summary_table(run_dirs: list[Path], at_episodes: tuple[int, ...] = ()) -> list[dict]:
-    """Per run (run directories of one config that trained different seeds count as one run): evaluation
-    success mean/std over seeds at each seed's last evaluation; and for each ``E`` of ``at_episodes`` the
-    per-seed success at episode ``E`` (``at[E]``: ``values``, ``mean``, ``std`` over the seeds that reached
-    it, Bob's mean ``env_steps`` per seed there), so runs of unequal length compare at equal length."""
+def summary_table(run_dirs: list[Path], at_episodes: tuple[int, ...] = (), column: str = "eval_success") -> list[dict]:
+    """Per run (run directories of one config that trained different seeds count as one run): the
+    ``metrics.csv`` ``column`` (evaluation success by default) mean/std over seeds at each seed's last row
+    with a finite value; and for each ``E`` of ``at_episodes`` the per-seed value at episode ``E``
+    (``at[E]``: ``values``, ``mean``, ``std`` over the seeds that reached it, Bob's mean ``env_steps`` per
+    seed there), so runs of unequal length compare at equal length."""
+    if column not in TABLE_COLUMNS:
+        raise ValueError(f"{column!r} is not a metrics.csv column; expected one of {', '.join(TABLE_COLUMNS)}")
     rows = []
     for r in load_runs([Path(p) for p in run_dirs]):
         row: dict = {"label": r.label, "run_dir": str(r.path), "env": r.env, "curriculum": r.curriculum,
-                     "seeds": r.n_seeds}
-        # each seed's last evaluation with a finite success
-        for col in ("eval_success", "env_steps", "episode"):
+                     "seeds": r.n_seeds, "column": column}
+        # each seed's last row with a finite value
+        for col in (column, "env_steps", "episode"):
             last = np.full(r.n_seeds, np.nan)
             for s in range(r.n_seeds):
-                idx = np.flatnonzero(np.isfinite(r.table["eval_success"][s]) & np.isfinite(r.table[col][s]))
+                idx = np.flatnonzero(np.isfinite(r.table[column][s]) & np.isfinite(r.table[col][s]))
                 if len(idx):
                     last[s] = r.table[col][s, idx[-1]]
             mean, std = (float(v[0]) for v in _nanstats(last[:, None]))
-            if col == "eval_success":
+            if col == column:
                 row[f"{col}_mean"], row[f"{col}_std"] = mean, std
             else:
                 row[col] = mean
         row["at"] = {}
         for e in at_episodes:
             j = np.flatnonzero(r.episodes == e)
-            vals, steps = ((r.table["eval_success"][:, j[0]], r.table["env_steps"][:, j[0]]) if len(j)
+            vals, steps = ((r.table[column][:, j[0]], r.table["env_steps"][:, j[0]]) if len(j)
                            else (np.full(r.n_seeds, np.nan),) * 2)
             mean, std = (float(v[0]) for v in _nanstats(vals[:, None]))
             row["at"][int(e)] = {"values": [None if not np.isfinite(v) else float(v) for v in vals],
@@ -412,7 +415,7 @@ def summary_table(run_dirs: list[Path], at_episodes: tuple[int, ...] = ()) -> li
 
 
 def markdown_table(rows: list[dict], at_episodes: tuple[int, ...] = ()) -> str:
-    """``summary_table`` rows as a Markdown table: success mean ± std over seeds (per-seed values in
+    """``summary_table`` rows as a Markdown table: the column's mean ± std over seeds (per-seed values in
     brackets) at each episode of ``at_episodes`` and at the last evaluation; "–" where no seed got there."""
     def cell(mean, std, values=None):
         if not np.isfinite(mean):
@@ -422,11 +425,13 @@ def markdown_table(rows: list[dict], at_episodes: tuple[int, ...] = ()) -> str:
         short = f", {len(got)} of {len(values)} seeds" if values and len(got) < len(values) else ""
         return f"{mean:.2f} ± {std:.2f}{each}{short}"
 
-    head = ["run", "seeds"] + [f"eval success at {e:,}" for e in at_episodes] + ["last evaluation (episode)"]
+    column = rows[0]["column"] if rows else "eval_success"
+    name = column.replace("_", " ")
+    head = ["run", "seeds"] + [f"{name} at {e:,}" for e in at_episodes] + ["last evaluation (episode)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         ats = [cell(r["at"][e]["mean"], r["at"][e]["std"], r["at"][e]["values"]) for e in at_episodes]
-        last = cell(r["eval_success_mean"], r["eval_success_std"])
+        last = cell(r[f"{column}_mean"], r[f"{column}_std"])
         ep = f" ({r['episode']:,.0f})" if np.isfinite(r["episode"]) else ""
         lines.append("| " + " | ".join([r["label"], str(r["seeds"]), *ats, last + ep]) + " |")
     return "\n".join(lines)

@@ -42,6 +42,8 @@ METRIC_COLUMNS = [
     "ppo_value_loss", "goal_coverage", "goal_entropy", "alice_goal_success", "td3_bc_loss", "td3_q_filter_kept",
 ]
 INT_COLUMNS = ("seed", "episode", "env_steps", "alice_env_steps")
+# what `asp-jax plot --table --metric` can tabulate: every column but the row's keys and its clock
+TABLE_COLUMNS = tuple(c for c in METRIC_COLUMNS if c not in ("seed", "episode", "env_steps", "wall_time"))
 # iteration metrics averaged over a chunk into a row (NaN where a curriculum has none)
 ITER_COLUMNS = ("train_success", "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss",
                 "td3_actor_loss", "td3_q", "ppo_loss", "ppo_entropy", "alice_reward", "td3_updates",

@@ -143,6 +143,33 @@ def test_table_at_equal_episodes_compares_runs_of_unequal_length(tmp_path):
     assert "Traceback" not in bad.stderr
 
 
+def test_table_of_another_metrics_column(tmp_path, capsys):
+    """``--table --metric goal_coverage``: the same table over that column (NaN rows, here the random-goal
+    run's, are "–"); an unknown column, or --metric / --at without --table, is one line."""
+    from asp_jax import cli
+
+    asp = write_run_dir(tmp_path / "asp", name="asp", seeds=3, episodes=600, write_curriculum=False)
+    rnd = write_run_dir(tmp_path / "rnd", name="rnd", curriculum="random", seeds=2, episodes=600,
+                        write_curriculum=False, rng=1)
+    with (asp / "metrics.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    at300 = [float(r["goal_coverage"]) for r in rows if r["episode"] == "300"]
+    last = [float(r["goal_coverage"]) for r in rows if r["episode"] == "600"]
+    a, r = plots.summary_table([asp, rnd], at_episodes=(300,), column="goal_coverage")
+    assert a["at"][300]["values"] == pytest.approx(at300) and a["goal_coverage_mean"] == pytest.approx(np.mean(last))
+    assert r["at"][300]["values"] == [None, None] and np.isnan(r["goal_coverage_mean"])
+    assert cli.main(["plot", str(asp), str(rnd), "--table", "--at", "300", "--metric", "goal_coverage"]) == 0
+    table = capsys.readouterr().out.strip().splitlines()
+    assert table == plots.markdown_table([a, r], (300,)).splitlines()
+    assert table[0] == "| run | seeds | goal coverage at 300 | last evaluation (episode) |"
+    assert table[3].split("|")[3].strip() == "–"
+    for argv, msg in ((["--table", "--metric", "goal_cover"], "not a metrics.csv column"),
+                      (["--metric", "goal_coverage"], "add --table"), (["--at", "300"], "add --table")):
+        assert cli.main(["plot", str(asp), *argv]) == 2
+        err = capsys.readouterr().err
+        assert msg in err and len(err.strip().splitlines()) == 1, err
+
+
 def test_duplicate_names_get_distinct_labels(tmp_path):
     a = write_run_dir(tmp_path / "x" / "run", name="same", seeds=1, episodes=200, write_curriculum=False)
     b = write_run_dir(tmp_path / "y" / "run", name="same", seeds=1, episodes=200, write_curriculum=False)
