@@ -528,11 +528,13 @@ def _device_put_replicated(x, devices):
 
 
 def test_brax_ppo_runs_unchanged(monkeypatch):
-    """Brax's own PPO trainer (with its training wrappers) runs a few steps on the env."""
+    """Brax's own PPO trainer (with its training wrappers) runs a few steps on the env. With MJX physics: the
+    wrappers see the same ``State`` with either physics, and Brax's programs compile in ~60 % of the time
+    with the fast chain (102 s vs 163 s for this test, 2 cores at load ~6, empty cache)."""
     from brax.training.agents.ppo import train as ppo
 
     monkeypatch.setattr(jax, "device_put_replicated", _device_put_replicated, raising=False)
-    env = UR3e(reward="dense", init="random")
+    env = UR3e(reward="dense", init="random", physics="mjx")
     make_policy, params, metrics = ppo.train(
         environment=env, num_timesteps=32, episode_length=5, num_envs=4, batch_size=4, num_minibatches=1,
         unroll_length=2, num_updates_per_batch=1, num_evals=1, run_evals=False, num_eval_envs=1, seed=0,
