@@ -148,12 +148,11 @@ class Program:
     def num_chunks(self) -> int:
         return -(-self.cfg.train.episodes // self.cfg.train.eval_every)
 
-    def buffer_bytes(self) -> int:
-        """Bytes of one seed's replay (with its sum tree of priorities) and demonstration buffer."""
+    def side_buffer_bytes(self) -> int:
+        """Bytes of one seed's buffers besides its replay: the sum tree of priorities, the demonstration buffer."""
         t, cur = self.cfg.td3, self.cfg.curriculum
         tree = 4 * 2 ** (int(np.ceil(np.log2(t.buffer_size))) + 1) if t.prioritized else 0
-        demo = replay.memory_bytes(cur.demo_buffer_size, bob_example(self.env)) if cur.demo_buffer else 0
-        return replay.memory_bytes(t.buffer_size, bob_example(self.env)) + tree + demo
+        return tree + (replay.memory_bytes(cur.demo_buffer_size, bob_example(self.env)) if cur.demo_buffer else 0)
 
     # -- init -------------------------------------------------------------------------------------
     def init(self, seed: jax.Array) -> SeedState:

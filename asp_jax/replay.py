@@ -91,15 +91,18 @@ class BufferTooLarge(UserError, MemoryError):
     """The configured buffers do not fit in RAM: a config error, found before anything is allocated."""
 
 
-def check_memory(capacity: int, example: Any, seeds: int = 1, fraction: float = 0.9) -> int:
-    """Raises ``BufferTooLarge`` if the buffers would take more than ``fraction`` of available RAM."""
-    need = memory_bytes(capacity, example, seeds)
-    avail = available_memory_bytes()
+def check_memory(capacity: int, example: Any, seeds: int = 1, fraction: float = 0.9, extra: int = 0) -> int:
+    """Raises ``BufferTooLarge`` if the buffers would take more than ``fraction`` of available RAM; ``extra``:
+    bytes that come with them (a sum tree of priorities, a demonstration buffer), counted for all seeds."""
+    rows = memory_bytes(capacity, example, seeds)
+    need, avail = rows + int(extra), available_memory_bytes()
     if need > fraction * avail:
-        per_row = need // max(1, capacity * seeds)
+        per_row = rows // max(1, capacity * seeds)
+        more = f" + {_gib(extra)} of sum tree and demonstration buffer" if extra else ""
         raise BufferTooLarge(
-            f"replay buffer needs {_gib(need)} ({capacity} transitions x {seeds} seeds x {per_row} bytes) "
-            f"but only {_gib(avail)} of RAM is available; lower td3.buffer_size or train.seeds"
+            f"replay buffer needs {_gib(need)} ({capacity} transitions x {seeds} seeds x {per_row} bytes{more}) "
+            f"but only {_gib(avail)} of RAM is available; lower td3.buffer_size, curriculum.demo_buffer_size "
+            "or train.seeds"
         )
     return need
 

@@ -78,8 +78,9 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
     out_dir = Path(out_dir or default_run_dir(cfg))
     prog, mesh = build_sharded(cfg, devices, split_episodes, traced_train_freq)
     # before the run directory exists: a buffer that cannot fit leaves nothing behind
-    replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env),
-                       seeds=rundir.num_seeds(cfg) // jax.process_count())
+    seeds_here = rundir.num_seeds(cfg) // jax.process_count()
+    replay.check_memory(cfg.td3.buffer_size, bob_example(prog.env), seeds=seeds_here,
+                        extra=prog.side_buffer_bytes() * seeds_here)
     rundir.create(out_dir, cfg, versions(), write=is_main_process())
     if seeds is not None:
         if len(seeds) != cfg.train.seeds:

@@ -202,6 +202,11 @@ def test_impossible_buffer_is_one_line_and_leaves_no_run_directory(tmp_path, cap
                      "td3.buffer_size=1000000000000"])
     assert "replay buffer needs" in _one_line_error(code, capsys)
     assert not out.exists()
+    # a demonstration buffer that cannot fit beside a small replay is refused the same way
+    code = cli.main(["train", str(config), "--out", str(out), "--no-progress", "--set", "curriculum.name=asp",
+                     "--set", "curriculum.demo_buffer=true", "--set", "curriculum.demo_buffer_size=1000000000000"])
+    assert "of sum tree and demonstration buffer" in _one_line_error(code, capsys)
+    assert not out.exists()
 
 
 def test_single_task_configs_are_refused_in_one_line(tmp_path, capsys):
