@@ -314,9 +314,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("run_dirs", type=Path, nargs="+")
     p.add_argument("--out", type=Path, help="folder for the PNGs (default FIRST_RUN/plots)")
     p.add_argument("--table", action="store_true",
-                   help="print a Markdown table of evaluation success (mean ± std over seeds) instead of figures")
+                   help="print a Markdown table of evaluation success, or of --metric (mean ± std over seeds), "
+                   "instead of figures")
     p.add_argument("--at", type=_episode_list, default=(), metavar="E,F",
-                   help="with --table: also the success at these episodes per seed, e.g. --at 4000,10000")
+                   help="with --table: also the value at these episodes per seed, e.g. --at 4000,10000")
     p.add_argument("--metric", default="eval_success", metavar="COLUMN",
                    help="with --table: the metrics.csv column to tabulate instead of eval_success, e.g. goal_coverage")
     p.set_defaults(func=cmd_plot)
