@@ -174,6 +174,11 @@ def _colour(i: int) -> str:
     return f"C{i % 10}"
 
 
+def _dashes(i: int) -> str:
+    """Line style of the i-th run: past matplotlib's 10 colours the colours repeat, dashed then dotted."""
+    return ("-", "--", ":", "-.")[(i // 10) % 4]
+
+
 def _env_text(runs: list[Run]) -> str:
     envs = sorted({r.env + (f" {r.dim}-D" if r.env == "pointmass" and r.dim else "")
                    + (f", {r.reward} reward" if r.reward and r.env != "pendulum" else "") for r in runs})
@@ -203,7 +208,8 @@ def _curve_figure(runs: list[Run], column: str, out: Path, *, title: str, ylabel
             lo, hi = np.clip(lo, 0, 1), np.clip(hi, 0, 1)
         ax.plot(xs, raw_mean, color=c, alpha=0.3, lw=0.8, marker=".", ms=4, zorder=1)
         ax.fill_between(xs, lo, hi, color=c, alpha=0.18, lw=0, zorder=2)
-        ax.plot(xs, sm_mean, color=c, lw=2.2, marker="o" if len(xs) < 3 else None, label=r.legend(), zorder=3)
+        ax.plot(xs, sm_mean, color=c, ls=_dashes(i), lw=2.2, marker="o" if len(xs) < 3 else None,
+                label=r.legend(), zorder=3)
         if extra is not None and np.isfinite(r.table[extra]).any():
             ex = moving_average(r.table[extra])
             ax.plot(xs, _nanstats(ex)[0][keep], color=c, lw=1.5, ls="--", zorder=3)
@@ -212,7 +218,11 @@ def _curve_figure(runs: list[Run], column: str, out: Path, *, title: str, ylabel
                 Patch(color="0.4", alpha=0.25, label="±1 std over seeds")]
     if extra is not None:
         handles.append(Line2D([], [], color="0.4", lw=1.5, ls="--", label=extra_label))
-    ax.legend(handles=handles, fontsize=8.5, loc="best", framealpha=0.85)
+    if len(have) > 6:  # many runs: the legend goes beside the axes, where it hides no curve
+        fig.set_figwidth(12)
+        ax.legend(handles=handles, fontsize=8.5, loc="upper left", bbox_to_anchor=(1.01, 1), framealpha=0.85)
+    else:
+        ax.legend(handles=handles, fontsize=8.5, loc="best", framealpha=0.85)
     fig.suptitle(title, fontsize=13)
     ax.set_title(f"{_env_text(runs)} — mean over seeds of a moving average over {SMOOTH} evaluations",
                  fontsize=9, color="0.3")
