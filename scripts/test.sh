@@ -6,7 +6,8 @@
 # 32 min CPU for 299 tests on the same idle cores, empty cache, 2026-12-17 (1.6x the CPU for ~the same wall
 # time per test). Since then the fusion emitters are off at level 0 too (tests/_xla.py): 301 tests in 28 min 48 s
 # (299 passed, 1 failed: a bitwise check, since made a 1e-6 one) while a 1-seed UR3e run shared the cores
-# (load 3-4); no idle measurement yet. Extra arguments go to pytest.
+# (load 3-4); after the test speed-ups of 7681b62, 21 min 34 s (300 passed, 1 skipped) with a 1-seed UR3e run
+# sharing the cores (load ~3), 2026-12-17; no idle measurement yet. Extra arguments go to pytest.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x .venv/bin/python ] && . .venv/bin/activate
