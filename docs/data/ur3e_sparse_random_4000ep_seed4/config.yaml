@@ -1,0 +1,82 @@
+env:
+  name: ur3e
+  dim: 2
+  reward: sparse
+  init: random
+  goal_sampler: spherical
+  success_radius: 0.05
+  physics: fast
+ppo:
+  lr: 0.001
+  clip_eps: 0.2
+  max_grad_norm: 0.5
+  epochs: 10
+  num_minibatches: 1
+  gamma: 0.99
+  gae_lambda: 0.95
+  vf_coef: 0.5
+  ent_coef: 0.0
+  hidden: 128
+  layers: 2
+  shared_trunk: false
+  max_steps: 100
+  rollout_steps: 2048
+  normalize_advantages: true
+td3:
+  algo: td3
+  actor_lr: 0.00074
+  critic_lr: 0.001
+  expl_noise: 0.28
+  batch_size: 32
+  buffer_size: 1000000
+  gamma: 0.99
+  tau: 0.005
+  policy_delay: 2
+  target_noise: 0.2
+  target_noise_clip: 0.5
+  uniform_target_noise: true
+  hidden: 512
+  layers: 2
+  max_steps: 250
+  train_freq: 76.0
+  train_freq_unit: episode
+  learning_starts: 0
+  max_grad_norm: 0.0
+  action_l2: 0.0
+curriculum:
+  name: random
+  alice_reward: time
+  stop_threshold: 0.2
+  stop: norm
+  stop_head_at: 2.0
+  dynamic_window: false
+  behaviour_cloning: false
+  random_init: false
+  random_goal_every: 0
+  num_alices: 1
+  vds_candidates: 64
+  mega_candidates: 64
+  mega_kde_samples: 256
+  mega_bandwidth: 0.1
+  her_strategy: future
+  her_k: 4
+  hindsight: false
+  her_terminal: success
+  alice_updates: iteration
+  window_per: slot
+  stop_step: recorded
+train:
+  episodes: 4000
+  num_envs: 20
+  seeds: 5
+  seed: 0
+  seed_ids:
+  - 4
+  agent: td3
+  eval_every: 100
+  eval_goals: 20
+  checkpoint_every: 1
+  updates_ratio: 1.0
+  goal_grid_cells: 5
+  cpu_fusion_emitters: auto
+name: ur3e_sparse_random
