@@ -7,7 +7,8 @@
 # time per test). Since then the fusion emitters are off at level 0 too (tests/_xla.py): 301 tests in 28 min 48 s
 # (299 passed, 1 failed: a bitwise check, since made a 1e-6 one) while a 1-seed UR3e run shared the cores
 # (load 3-4); after the test speed-ups of 7681b62, 21 min 34 s (300 passed, 1 skipped) with a 1-seed UR3e run
-# sharing the cores (load ~3), 2026-12-17; no idle measurement yet. Extra arguments go to pytest.
+# sharing the cores (load ~3), 2026-12-17; idle, empty cache, 2026-12-18 (a fresh AMD EPYC machine of 2 cores):
+# 12 min 7 s wall / 13 min 53 s CPU, 301 passed, 1 skipped. Extra arguments go to pytest.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x .venv/bin/python ] && . .venv/bin/activate
