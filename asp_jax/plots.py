@@ -175,8 +175,9 @@ def _colour(i: int) -> str:
 
 
 def _dashes(i: int) -> str:
-    """Line style of the i-th run: past matplotlib's 10 colours the colours repeat, dashed then dotted."""
-    return ("-", "--", ":", "-.")[(i // 10) % 4]
+    """Line style of the i-th run: past matplotlib's 10 colours the colours repeat, dash-dotted then dotted
+    (never dashed: a dashed line in a run's colour is its ``extra`` column)."""
+    return ("-", "-.", ":")[(i // 10) % 3]
 
 
 def _env_text(runs: list[Run]) -> str:
