@@ -177,6 +177,8 @@ class CurriculumConfig:
     mega_candidates: int = _f(64, lo=1, doc="mega: achieved goals from Bob's replay scored per slot by density")
     mega_kde_samples: int = _f(256, lo=1, doc="mega: achieved goals of the density estimate per slot")
     mega_bandwidth: float = _f(0.1, lo=0.0, lo_open=True, doc="mega: Gaussian kernel width, in goal units")
+    mega_target_only: bool = _f(False, doc="mega: only candidates in the target goal space's cells (train.goal_grid_"
+                                           "cells) are proposed, else the slot's random goal (not in MEGA)")
     her_strategy: str = _f("future", choices=("future", "final", "episode"))
     her_k: int = _f(4, lo=0, doc="relabelled goals per transition")
     hindsight: bool = _f(False, doc="HER relabelling (her_k, her_strategy) of Bob's minibatches under asp/random too"

@@ -238,7 +238,7 @@ def test_mega_proposes_the_rarest_achieved_goal_and_random_goals_before_any_data
 
     from asp_jax.curricula import mega
 
-    cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1)
+    cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1, mega_target_only=False)
     prog = SimpleNamespace(cfg=SimpleNamespace(curriculum=cur), num_envs=3)
     example = {"achieved_next": jnp.zeros(1)}
     empty = replay.init(16, example, check=False)
@@ -251,6 +251,29 @@ def test_mega_proposes_the_rarest_achieved_goal_and_random_goals_before_any_data
         goals, mine, _ = mega.propose(prog, SimpleNamespace(buffer=buf), None, fallback, None, jax.random.PRNGKey(0))
         np.testing.assert_allclose(np.asarray(goals), want)
         assert np.asarray(mine).all()
+
+
+def test_mega_target_only_skips_rare_goals_outside_the_target_cells():
+    from types import SimpleNamespace
+
+    from asp_jax import diversity
+    from asp_jax.curricula import mega
+
+    # cells of width 0.1 from -0.05; the target cells are the first six (goals below 0.55)
+    grid = diversity.GoalGrid(lo=np.asarray([-0.05], np.float32), hi=np.asarray([0.95], np.float32), cells=10,
+                              target=np.arange(10) < 6)
+    near0 = [[0.0], [0.01], [-0.01], [0.02], [0.0], [0.03], [-0.02], [0.01], [0.0]]
+    empty = replay.init(16, {"achieved_next": jnp.zeros(1)}, check=False)
+    fallback = jnp.asarray([[0.5], [0.6], [0.7]])
+    mid = [[0.39], [0.4], [0.41]]  # rarer than near0, denser than the lone 1.0
+    for only, rows, want in ((False, near0 + mid + [[1.0]], [[1.0]] * 3),  # the rarest: outside the box
+                             (True, near0 + mid + [[1.0]], [[0.4]] * 3),  # the rarest in a target cell
+                             (True, [[0.7], [1.0]], fallback)):  # none in a target cell: the random goals
+        cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1, mega_target_only=only)
+        prog = SimpleNamespace(cfg=SimpleNamespace(curriculum=cur), num_envs=3, goal_grid=grid)
+        buf = replay.add(empty, {"achieved_next": jnp.asarray(rows)}, jnp.ones(len(rows), bool))
+        goals, _, _ = mega.propose(prog, SimpleNamespace(buffer=buf), None, fallback, None, jax.random.PRNGKey(0))
+        np.testing.assert_allclose(np.asarray(goals), want, atol=0.011, err_msg=str(only))
 
 
 def test_alice_stop_head_is_a_separate_output():

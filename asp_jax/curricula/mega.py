@@ -9,6 +9,10 @@ moves outwards. Left out from MEGA: its cutoff of candidates by Bob's value (ach
 density model's refits (the sample is fresh every iteration). Until the replay holds a transition the
 goals are random.
 
+With ``curriculum.mega_target_only`` (not in MEGA) only candidates in the target cells of the program's
+goal grid (``asp_jax.diversity``) are proposed, and a slot with none keeps its random goal: on the UR3e
+most of Bob's rarest achieved goals lie outside the evaluated quarter sphere (docs/RESULTS.md, issue 20).
+
 Its goals count as the teacher's (``from_alice``). Bob's minibatches are as under random goals
 (relabelled with ``curriculum.hindsight``).
 """
@@ -18,7 +22,7 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from asp_jax import replay
+from asp_jax import diversity, replay
 from asp_jax.curricula import random_goals
 
 init, learn, minibatch = random_goals.init, random_goals.learn, random_goals.minibatch
@@ -38,7 +42,12 @@ def propose(prog, st, inits, random_goals, reset_keys, key):
         cand = replay.gather(st.buffer, replay.sample_indices(st.buffer, k_cand, cur.mega_candidates))
         sample = replay.gather(st.buffer, replay.sample_indices(st.buffer, k_kde, cur.mega_kde_samples))
         dens = log_density(cand["achieved_next"], sample["achieved_next"], cur.mega_bandwidth)
-        return jnp.where(st.buffer.size > 0, cand["achieved_next"][jnp.argmin(dens)], fallback)
+        ok = jnp.ones(dens.shape, bool)
+        if cur.mega_target_only:
+            flat, inside = diversity.cell_index(prog.goal_grid, cand["achieved_next"])
+            ok = inside & jnp.asarray(prog.goal_grid.target)[flat]
+        pick = jnp.argmin(jnp.where(ok, dens, jnp.inf))
+        return jnp.where((st.buffer.size > 0) & ok[pick], cand["achieved_next"][pick], fallback)
 
     goals = jax.vmap(one)(jax.random.split(key, B), random_goals)
     return goals, jnp.ones((B,), bool), None
