@@ -48,6 +48,12 @@ def cell_index(grid: GoalGrid, goals: jax.Array, xp=jnp) -> tuple[jax.Array, jax
     return xp.where(inside, flat, 0), inside
 
 
+def target_cell_index(grid: GoalGrid, goals: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """(flat cell index, in a target cell) of goals [..., goal_dim], in the program."""
+    flat, inside = cell_index(grid, goals)
+    return flat, inside & jnp.asarray(grid.target)[flat]
+
+
 def goal_grid(env, cells: int, seed: int = 0) -> GoalGrid:
     """The grid of ``env``'s target goal space (``TARGET_DRAWS`` draws of its ``sample_goal``)."""
     keys = jax.random.split(jax.random.PRNGKey(seed), TARGET_DRAWS)
@@ -64,9 +70,8 @@ def goal_grid(env, cells: int, seed: int = 0) -> GoalGrid:
 def goal_metrics(grid: GoalGrid, goals: jax.Array, success: jax.Array, from_alice: jax.Array) -> dict:
     """``goal_coverage``, ``goal_entropy`` and ``alice_goal_success`` of goals [N, goal_dim] with Bob's
     success [N] and whether Alice proposed each [N] (the module docstring defines them)."""
-    flat, inside = cell_index(grid, goals)
-    target = jnp.asarray(grid.target)
-    counted = (inside & target[flat]).astype(jnp.float32)
+    flat, in_target = target_cell_index(grid, goals)
+    counted = in_target.astype(jnp.float32)
     counts = jnp.zeros(grid.target.shape, jnp.float32).at[flat].add(counted)
     p = counts / jnp.maximum(counts.sum(), 1.0)
     entropy = -jnp.sum(jnp.where(p > 0, p * jnp.log(jnp.where(p > 0, p, 1.0)), 0.0))
@@ -76,4 +81,4 @@ def goal_metrics(grid: GoalGrid, goals: jax.Array, success: jax.Array, from_alic
             "alice_goal_success": jnp.where(n_alice > 0, reached / jnp.maximum(n_alice, 1.0), jnp.nan)}
 
 
-__all__ = ["GoalGrid", "cell_index", "goal_grid", "goal_metrics"]
+__all__ = ["GoalGrid", "cell_index", "goal_grid", "goal_metrics", "target_cell_index"]

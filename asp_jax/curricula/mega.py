@@ -44,8 +44,7 @@ def propose(prog, st, inits, random_goals, reset_keys, key):
         dens = log_density(cand["achieved_next"], sample["achieved_next"], cur.mega_bandwidth)
         ok = jnp.ones(dens.shape, bool)
         if cur.mega_target_only:
-            flat, inside = diversity.cell_index(prog.goal_grid, cand["achieved_next"])
-            ok = inside & jnp.asarray(prog.goal_grid.target)[flat]
+            ok = diversity.target_cell_index(prog.goal_grid, cand["achieved_next"])[1]
         pick = jnp.argmin(jnp.where(ok, dens, jnp.inf))
         return jnp.where((st.buffer.size > 0) & ok[pick], cand["achieved_next"][pick], fallback)
 
