@@ -218,9 +218,10 @@ class TrainConfig:
                                                   "(goal_coverage, goal_entropy; asp_jax.diversity)")
     cpu_fusion_emitters: str = _f(
         "auto", choices=("auto", "enabled", "disabled"),
-        doc="XLA CPU fusion emitters for the training program; auto = disabled for the UR3e with physics mjx "
-            "(MJX's step ~100x slower with them) and at XLA_FLAGS' --xla_backend_optimization_level=0 "
-            "(compiles ~1.6x faster without them), else enabled (Bob's updates ~1.4x faster)",
+        doc="XLA CPU fusion emitters for the training program; auto = disabled for the UR3e (its rollouts ~23x "
+            "slower with them, either physics; bench/README.md, 'Compile time, part by part') and at XLA_FLAGS' "
+            "--xla_backend_optimization_level=0 (compiles ~1.6x faster without them), else enabled (Bob's "
+            "updates ~1.4x faster)",
     )
 
 

@@ -14,6 +14,7 @@ episodes=M)`` (``asp-jax train --resume DIR --episodes M``) extends a run to M e
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
@@ -191,9 +192,10 @@ def fetch(tree):
 
 def compiler_options(cfg: C.Config) -> dict:
     """Per-program XLA options. On CPU, the fusion emitters make MJX's step ~100x slower under ``vmap``
-    (``asp_jax._runtime`` turns them off process-wide) but the learners' updates ~1.4x faster and the
-    UR3e's ``fast`` chain physics only ~1.3x slower, so ``auto`` enables them for every program but the
-    UR3e with ``env.physics: mjx`` (measured: bench/README.md, "Bob's learner"), and for none where
+    (``asp_jax._runtime`` turns them off process-wide) and the UR3e's rollouts with the ``fast`` chain
+    physics ~23x slower (B = 20: 5.2 s against 0.23 s per iteration's rollouts, 5.6 s against 0.13 s per
+    evaluation; ``bench/bench_compile.py``), but Bob's updates ~1.4x faster, so ``auto`` enables them for
+    every program but the UR3e's (bench/README.md, "Compile time, part by part"), and for none where
     ``XLA_FLAGS`` sets backend optimisation level 0 (chosen for short compiles, as the tests do: the tiny
     ASP program compiles in 30 s instead of 48 s without them, AMD EPYC, 2 loaded cores). Where jaxlib
     no longer has the option (0.11 and later), there is nothing to choose."""
@@ -201,8 +203,7 @@ def compiler_options(cfg: C.Config) -> dict:
         return {}
     mode = cfg.train.cpu_fusion_emitters
     if mode == "auto":
-        mjx = cfg.env.name == "ur3e" and cfg.env.physics == "mjx"
-        mode = "disabled" if mjx or _runtime.compile_time_first() else "enabled"
+        mode = "disabled" if cfg.env.name == "ur3e" or _runtime.compile_time_first() else "enabled"
     return {"xla_cpu_use_fusion_emitters": mode == "enabled"}
 
 
@@ -229,7 +230,8 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
           wall_offset: float = 0.0, mesh=None, progress_fn=None) -> dict:
     cfg = prog.cfg
     main = is_main_process()
-    compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
+    with _compiling(progress and main):
+        compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
     seeds_np = np.asarray(fetch(seeds))
     rows = rundir.read_rows(out_dir) if main else []
     steps_at_start = int(sum(np.sum(x) for x in fetch((state.env_steps, state.alice_env_steps))))
@@ -314,6 +316,30 @@ def print_summary(summary: dict) -> None:
         console.print(f"plot: {p}")
 
 
+COMPILING = "compiling the training program (the first run of a config; cached afterwards)"
+
+
+@contextlib.contextmanager
+def _compiling(enabled: bool):
+    """While the chunk compiles: a spinner with the seconds elapsed (a terminal), or a line before and after."""
+    if not enabled:
+        yield
+        return
+    import sys
+
+    t0 = time.perf_counter()
+    if sys.stdout.isatty():
+        from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+        with Progress(SpinnerColumn(), TextColumn(COMPILING), TimeElapsedColumn(), transient=True) as bar:
+            bar.add_task("compile", total=None)
+            yield
+    else:
+        print(COMPILING + " ...", flush=True)
+        yield
+    print(f"compiled in {time.perf_counter() - t0:.1f} s", flush=True)
+
+
 class _Progress:
     """A rich progress bar (episodes per seed), or one log line per chunk when not interactive."""
 
@@ -327,7 +353,7 @@ class _Progress:
                                 TextColumn("episodes  {task.fields[rate]}  eval {task.fields[ev]}"),
                                 TimeRemainingColumn())
             self.bar.start()
-            self.task = self.bar.add_task(label, total=total, completed=done, rate="compiling", ev="-")
+            self.task = self.bar.add_task(label, total=total, completed=done, rate="-", ev="-")
 
     def update(self, n: int, eval_success: np.ndarray, rate: float) -> None:
         self.done += n

@@ -14,7 +14,11 @@ deterministic policy (§7.1). Runs (``--runs``, each in its own process, one aft
 - ``asp-thesis-N``: ``configs/ur3e_sparse_her.yaml`` (Table 7.2) with N seeds in one program.
 - ``asp-fast-N``: ``configs/ur3e_sparse_her_fast.yaml`` with N seeds in one program.
 
-N = 1 or 5. SB3's N seeds run as N processes at once (what an SB3 user does with 5 seeds), each with one
+N = 1 or 5. A suffix ``-sK`` runs seed K alone (``asp-fast-1-s2``; N must be 1), so ``--runs asp-fast-1-s0
+asp-fast-1-s1 asp-fast-1-s2 sb3-fast-1-s0 ...`` races 3 seeds per side, each run alone, and the table ends
+with each side's median time to 0.5 and 0.8 over its seeds (a seed that did not reach a threshold counts as
+its budget, and the median is then marked as a bound). SB3's N seeds run as N processes at once (what an
+SB3 user does with 5 seeds), each with one
 torch thread; asp_jax's N seeds are one process. Each run stops at ``--stop-at`` mean evaluation success
 (default 0.8; 0 = never), at its config's end, or at ``--budget`` seconds, whichever comes first; a run that
 hits its budget is marked ``"hit_budget": true``. Wall-clock counts from the process launch: imports,
@@ -87,7 +91,8 @@ def _finish(out: Path, extra: dict) -> None:
     os._exit(0)
 
 
-def worker_asp(out: Path, recipe: str, seeds: int, budget: float, stop_at: float, t_launch: float) -> None:
+def worker_asp(out: Path, recipe: str, seeds: int, budget: float, stop_at: float, t_launch: float,
+               seed: int = 0) -> None:
     from asp_jax import sharding
 
     sharding.set_host_devices(min(seeds, 8))  # one CPU device per seed, as 'asp-jax train' lays them out
@@ -96,7 +101,7 @@ def worker_asp(out: Path, recipe: str, seeds: int, budget: float, stop_at: float
     from asp_jax import config as C
     from asp_jax import train
 
-    cfg = C.load(CONFIGS[recipe], {"train.seeds": seeds, "train.checkpoint_every": 0})
+    cfg = C.load(CONFIGS[recipe], {"train.seeds": seeds, "train.checkpoint_every": 0, "train.seed": seed})
     rows: list[dict] = []
 
     def progress(info):
@@ -188,8 +193,8 @@ def time_to(points: list[dict], threshold: float) -> dict | None:
 
 
 def run_one(name: str, budget: float, stop_at: float, warm_cache: bool) -> dict:
-    lib, recipe, n = name.split("-")
-    seeds = int(n)
+    lib, recipe, n, *suffix = name.split("-")
+    seeds, seed0 = int(n), int(suffix[0][1:]) if suffix else 0
     out = Path(tempfile.mkdtemp(prefix=f"tts_{name}_"))
     load_before = os.getloadavg()
     t_launch = time.time()
@@ -200,15 +205,15 @@ def run_one(name: str, budget: float, stop_at: float, warm_cache: bool) -> dict:
             "--budget", str(budget), "--stop-at", str(stop_at), "--t-launch", repr(t_launch)]
     if lib == "asp":
         dirs = [out]
-        procs = [subprocess.Popen(base + ["--worker-out", str(out), "--seeds", str(seeds)], env=env,
-                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)]
+        procs = [subprocess.Popen(base + ["--worker-out", str(out), "--seeds", str(seeds), "--seed", str(seed0)],
+                                  env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)]
     else:
-        dirs = [out / f"seed{s}" for s in range(seeds)]
+        dirs = [out / f"seed{s}" for s in range(seed0, seed0 + seeds)]
         for d in dirs:
             d.mkdir()
         procs = [subprocess.Popen(base + ["--worker-out", str(d), "--seed", str(s)], env=env,
                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-                 for s, d in enumerate(dirs)]
+                 for s, d in zip(range(seed0, seed0 + seeds), dirs)]
         # SB3's seeds stop together once their mean reaches stop_at (checked at every common evaluation)
         while any(p.poll() is None for p in procs):
             pts = curve([r for d in dirs for r in read_rows(d / "metrics.csv")], seeds)
@@ -227,7 +232,8 @@ def run_one(name: str, budget: float, stop_at: float, warm_cache: bool) -> dict:
     last = pts[-1] if pts else None
     reached_stop = bool(last and stop_at > 0 and last["eval_success"] >= stop_at)
     finished = lib == "asp" and info and not info[0].get("stopped_early")
-    res = {"name": name, "library": lib, "recipe": recipe, "seeds": seeds, "budget_s": budget, "stop_at": stop_at,
+    res = {"name": name, "library": lib, "recipe": recipe, "seeds": seeds, "first_seed": seed0,
+           "budget_s": budget, "stop_at": stop_at,
            "process_wall_s": round(time.time() - t_launch, 2), "load_before": load_before,
            "load_after": os.getloadavg(), "evaluations": len(pts),
            "final_success": last["eval_success"] if last else None,
@@ -291,7 +297,8 @@ def plot(results: list[dict], path: Path) -> None:
         if not r["curve"]:
             continue
         style = "-" if r["library"] == "asp" else "--"
-        label = f"{'asp_jax' if r['library'] == 'asp' else 'SB3'} {r['recipe']}, {r['seeds']} seed(s)"
+        label = f"{'asp_jax' if r['library'] == 'asp' else 'SB3'} {r['recipe']}, {r['seeds']} seed(s)" + (
+            f" (seed {r['first_seed']})" if r.get("first_seed") else "")
         if several_machines:
             label += f" ({r['machine']})"
         xs = [p["wall_time"] for p in r["curve"]]
@@ -332,7 +339,7 @@ def main(argv=None) -> None:
     if a.merge:
         return merge(a.merge, a.json, a.plot)
     if a.worker == "asp":
-        return worker_asp(a.worker_out, a.recipe, a.seeds, a.budget, a.stop_at, a.t_launch)
+        return worker_asp(a.worker_out, a.recipe, a.seeds, a.budget, a.stop_at, a.t_launch, a.seed)
     if a.worker == "sb3":
         return worker_sb3(a.worker_out, a.recipe, a.seed, a.budget, a.stop_at, a.t_launch)
     runs = a.runs or [f"{lib}-{r}-{n}" for lib in ("sb3", "asp") for r in ("thesis", "fast") for n in (1, 5)]
@@ -341,8 +348,10 @@ def main(argv=None) -> None:
         runs = ["sb3-thesis-1", "asp-fast-1"]
     for name in runs:
         parts = name.split("-")
-        if len(parts) != 3 or parts[0] not in ("sb3", "asp") or parts[1] not in CONFIGS or parts[2] not in ("1", "5"):
-            raise SystemExit(f"--runs {name!r}: expected sb3|asp-thesis|fast-1|5, e.g. asp-fast-5")
+        seed_ok = len(parts) == 3 or (len(parts) == 4 and parts[2] == "1" and parts[3][:1] == "s"
+                                      and parts[3][1:].isdigit())
+        if not seed_ok or parts[0] not in ("sb3", "asp") or parts[1] not in CONFIGS or parts[2] not in ("1", "5"):
+            raise SystemExit(f"--runs {name!r}: expected sb3|asp-thesis|fast-1|5[-sK], e.g. asp-fast-5, asp-fast-1-s2")
     info = machine_info()
     print(json.dumps(info), flush=True)
     results = []
@@ -353,12 +362,35 @@ def main(argv=None) -> None:
         print_row(r)
         for e in r["errors"]:
             print("  worker error:", e[-400:])
-        out = {"info": info, "results": results, "loadavg_after": os.getloadavg()}
+        out = {"info": info, "results": results, "medians": medians(results), "loadavg_after": os.getloadavg()}
         if a.json:
             a.json.parent.mkdir(parents=True, exist_ok=True)
             a.json.write_text(json.dumps(out, indent=1))
+    for m in medians(results):
+        print(f"median over {m['runs']} runs of {m['side']}: " + ", ".join(
+            f"to {t}: {'>' if v['bound'] else ''}{v['wall_s']:.0f} s" for t, v in m["to"].items()), flush=True)
     if a.plot:
         plot(results, a.plot)
+
+
+def medians(results: list[dict]) -> list[dict]:
+    """Per side (library-recipe-seeds) with 2+ runs: the median time to each threshold over its runs; a run
+    that did not reach it counts as its budget, and a median at or above such a value is only a bound."""
+    import numpy as np
+
+    out = []
+    for side in dict.fromkeys(f"{r['library']}-{r['recipe']}-{r['seeds']}" for r in results):
+        rs = [r for r in results if f"{r['library']}-{r['recipe']}-{r['seeds']}" == side]
+        if len(rs) < 2:
+            continue
+        to = {}
+        for t in map(str, THRESHOLDS):
+            vals = [(r["to"][t]["wall_s"], False) if r["to"][t] else (r["budget_s"], True) for r in rs]
+            med = float(np.median([v for v, _ in vals]))
+            to[t] = {"wall_s": med, "bound": any(cut and v <= med for v, cut in vals),
+                     "per_run": [None if cut else v for v, cut in vals]}
+        out.append({"side": side, "runs": len(rs), "to": to})
+    return out
 
 
 if __name__ == "__main__":

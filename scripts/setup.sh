@@ -17,5 +17,6 @@ if [ ! -x .venv/bin/python ]; then
 fi
 . .venv/bin/activate
 python -m pip install -q --upgrade pip
-python -m pip install -q -e ".[test${ASP_JAX_EXTRAS:+,$ASP_JAX_EXTRAS}]"
+# setuptools' "Editable installation" banner (a BuildBackendWarning) is silenced; everything else still prints
+PYTHONWARNINGS="ignore:Editable installation" python -m pip install -q -e ".[test${ASP_JAX_EXTRAS:+,$ASP_JAX_EXTRAS}]"
 python -c "import asp_jax, jax, mujoco; print('asp_jax', asp_jax.__version__, '| jax', jax.__version__, '| mujoco', mujoco.__version__)"

@@ -40,7 +40,8 @@ def test_curve_waits_for_every_seed_and_time_to_takes_the_first_crossing():
     assert tts.time_to(pts, 0.95) is None
 
 
-@pytest.mark.parametrize("name", ["sb3-thesis-2", "jax-fast-1", "asp-slow-5", "asp-fast"])
+@pytest.mark.parametrize("name", ["sb3-thesis-2", "jax-fast-1", "asp-slow-5", "asp-fast", "asp-fast-5-s1",
+                                  "asp-fast-1-2", "asp-fast-1-sx"])
 def test_bad_run_names_are_refused(name):
     with pytest.raises(SystemExit, match="expected sb3"):
         tts.main(["--runs", name])
@@ -68,3 +69,19 @@ def test_merge_combines_runs_of_separate_invocations_and_refuses_a_bad_file(tmp_
     (tmp_path / "bad.json").write_text("{")
     with pytest.raises(SystemExit, match="bad.json: not a bench_time_to_success JSON"):
         tts.main(["--merge", str(tmp_path / "bad.json")])
+
+
+def test_medians_per_side_count_a_run_that_missed_as_its_budget_and_say_so():
+    def result(name, t8, budget=600.0):
+        lib, recipe, n, _ = name.split("-")
+        return {"name": name, "library": lib, "recipe": recipe, "seeds": int(n), "budget_s": budget,
+                "to": {"0.5": {"wall_s": 100.0}, "0.8": t8 and {"wall_s": t8}}}
+
+    rs = [result("asp-fast-1-s0", 200.0), result("asp-fast-1-s1", 300.0), result("asp-fast-1-s2", None),
+          result("sb3-fast-1-s0", 500.0), result("sb3-fast-1-s1", None), result("sb3-fast-1-s2", None),
+          result("asp-fast-5-s0", 100.0)]
+    m = {x["side"]: x for x in tts.medians(rs)}
+    assert set(m) == {"asp-fast-1", "sb3-fast-1"}  # one run of a side: no median
+    assert m["asp-fast-1"]["to"]["0.8"] == {"wall_s": 300.0, "bound": False, "per_run": [200.0, 300.0, None]}
+    assert m["sb3-fast-1"]["to"]["0.8"]["wall_s"] == 600.0 and m["sb3-fast-1"]["to"]["0.8"]["bound"]
+    assert m["sb3-fast-1"]["to"]["0.5"] == {"wall_s": 100.0, "bound": False, "per_run": [100.0] * 3}

@@ -81,16 +81,17 @@ def test_vmapped_orthogonal_init_with_several_seeds_does_not_hang():
 
 
 def test_auto_fusion_emitters_follow_the_physics_and_the_optimisation_level(monkeypatch):
-    """``train.cpu_fusion_emitters: auto``: off for MJX, on otherwise, and off for every program where
-    ``XLA_FLAGS`` asks for optimisation level 0 (as the tests do); an explicit choice always wins."""
+    """``train.cpu_fusion_emitters: auto``: off for the UR3e (either physics), on otherwise, and off for every
+    program where ``XLA_FLAGS`` asks for optimisation level 0 (as the tests do); an explicit choice always wins."""
     if not _runtime.fusion_emitters_option_known():
         assert train.compiler_options(C.from_dict({})) == {}
         return
     pm = C.from_dict({"env": {"name": "pointmass", "dim": 1}})
     mjx = C.from_dict({"env": {"name": "ur3e", "physics": "mjx"}})
+    fast = C.from_dict({"env": {"name": "ur3e", "physics": "fast"}})
     on = C.from_dict({"env": {"name": "pointmass", "dim": 1}, "train": {"cpu_fusion_emitters": "enabled"}})
     emitters = lambda cfg: train.compiler_options(cfg)["xla_cpu_use_fusion_emitters"]
     monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_use_fusion_emitters=false")
-    assert (emitters(pm), emitters(mjx), emitters(on)) == (True, False, True)
+    assert (emitters(pm), emitters(mjx), emitters(fast), emitters(on)) == (True, False, False, True)
     monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_use_fusion_emitters=false --xla_backend_optimization_level=0")
     assert (emitters(pm), emitters(mjx), emitters(on)) == (False, False, True)

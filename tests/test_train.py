@@ -201,18 +201,33 @@ def test_static_update_loop_equals_general_loop():
 
 
 def test_no_recompile_between_chunks(tmp_path, monkeypatch):
-    traces = {"n": 0}
+    """The chunk is traced once, and after the first chunk nothing compiles: XLA's backend compile event
+    (``jax.monitoring``) fires for no program between the first chunk's ``progress_fn`` and the last's."""
+    traces, compiles, at_chunk = {"n": 0}, [], {}
     original = Program.chunk
 
     def counting(self, st, seed):
         traces["n"] += 1
         return original(self, st, seed)
 
+    def on_event(event, _secs, **_):
+        if event == "/jax/core/compile/backend_compile_duration":
+            compiles.append(event)
+
     monkeypatch.setattr(Program, "chunk", counting)
-    cfg = tiny(**{"curriculum.name": "random", "train.episodes": 32})
-    train.run(cfg, tmp_path / "r", progress=False, plots=False)
+    jax.monitoring.register_event_duration_secs_listener(on_event)
+    try:
+        cfg = tiny(**{"curriculum.name": "random", "train.episodes": 32, "train.checkpoint_every": 0})
+        train.run(cfg, tmp_path / "r", progress=False, plots=False,
+                  progress_fn=lambda info: at_chunk.__setitem__(info["chunk"], len(compiles)))
+        before = len(compiles)
+        jax.jit(lambda x: x * 1.2345 - 0.5)(jnp.arange(7.0)).block_until_ready()  # the listener sees compiles
+        assert len(compiles) > before
+    finally:
+        jax.monitoring.unregister_event_duration_listener(on_event)
     assert len(read_metrics(tmp_path / "r")) == 8  # 4 chunks x 2 seeds
     assert traces["n"] == 1
+    assert at_chunk[4] == at_chunk[1], at_chunk  # nothing compiled after the first chunk
 
 
 def _strip_wall(rows):
@@ -311,3 +326,12 @@ def test_seed_ids_train_a_subset_equal_to_the_seeds_trained_together_and_plots_c
         eval_cmd.evaluate_runs([tmp_path / "a", tmp_path / "c"], goals=2)
     with pytest.raises(C.ConfigError, match="distinct seed indices below train.seeds"):
         cfg.replace(**{"train.seed_ids": [3]})
+
+
+def test_compilation_is_announced_before_the_first_chunk(tmp_path, capsys):
+    """Without a terminal the progress output says that it compiles, then how long it took, then the bar."""
+    train.run(tiny(**{"curriculum.name": "random"}), tmp_path / "r", progress=True, plots=False)
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == train.COMPILING + " ..."
+    assert out[1].startswith("compiled in ") and out[1].endswith(" s") and float(out[1].split()[2]) > 0
+    assert "16/16 episodes" in out[2]

@@ -33,6 +33,8 @@ info["nan"]`` (bools) or ``done.astype(bool)`` where a mask is needed.
 
 from __future__ import annotations
 
+import warnings
+
 import jax
 import jax.numpy as jnp
 import mujoco
@@ -83,7 +85,10 @@ class UR3e(PipelineEnv):
         self._ee = mj.site(task.EE_SITE).id
         self.mj_model = mj
         self._chain = ChainDynamics(mj) if physics == "fast" else None
-        super().__init__(sys=mjcf.load_model(mj), backend="mjx", n_frames=task.N_FRAMES)
+        with warnings.catch_warnings():  # brax's "Brax System ... not actively being maintained": we use MJX
+            warnings.filterwarnings("ignore", message="Brax System", category=UserWarning)
+            sys_ = mjcf.load_model(mj)
+        super().__init__(sys=sys_, backend="mjx", n_frames=task.N_FRAMES)
 
     # -- Brax Env interface ---------------------------------------------------------------------
     @property
