@@ -292,3 +292,65 @@ def test_alice_stop_head_is_a_separate_output():
     np.testing.assert_array_equal(traj.mask, [1, 1, 1, 0])
     np.testing.assert_allclose(g, [0.055], atol=1e-6)
     assert traj.action.shape == (4, 2) and traj.env_action.shape == (4, 1)  # PPO sees the STOP output too
+
+
+def _mlp_np(params: dict, x: np.ndarray, critic: int | None = None) -> np.ndarray:
+    """A ReLU MLP forward pass in NumPy from flax params (Dense_0 .. Dense_L, the last linear)."""
+    names = sorted(params, key=lambda n: int(n.split("_")[-1]))
+    for i, n in enumerate(names):
+        k, b = (np.asarray(params[n][p]) for p in ("kernel", "bias"))
+        if critic is not None:
+            k, b = k[critic], b[critic]
+        x = x @ k + b
+        if i < len(names) - 1:
+            x = np.maximum(x, 0.0)
+    return x
+
+
+def test_her_minibatch_and_td3_critic_step_match_a_hand_computation():
+    """One 3-step point-mass episode in Bob's replay, every row relabelled to its final achieved goal (HER
+    ``final``, ``her_terminal: success``); rewards, terminals and the TD3 critic loss of that minibatch
+    recomputed in NumPy: y = r + gamma (1 - d) min_i Q'_i(s', mu'(s')) (target noise 0), loss = sum_i mean
+    (Q_i(s, a) - y)^2, with the networks evaluated by hand from their parameters."""
+    from asp_jax.agents import td3
+    from asp_jax.program import to_td3_batch
+
+    env = envs.make("pointmass", dim=2)
+    pos = np.array([[0.0, 0.0], [0.3, 0.1], [0.5, 0.2], [0.52, 0.21]], np.float32)  # s0 .. s3
+    goal = np.array([1.0, -1.0], np.float32)  # never reached: every stored reward is 0
+    T = 3
+    traj = {"obs": pos[:T], "action": np.full((T, 2), 0.5, np.float32), "reward": np.zeros(T, np.float32),
+            "next_obs": pos[1:], "terminal": np.zeros(T, bool), "goal": np.broadcast_to(goal, (T, 2)),
+            "achieved_next": pos[1:], "ep_t": np.arange(T, dtype=np.int32), "ep_len": np.full(T, T, np.int32)}
+    buf = replay.add_trajectories(replay.init(8, bob_example(env)), jax.tree.map(lambda a: jnp.asarray(a)[None], traj),
+                                  jnp.ones((1, T), bool))
+    idx = jnp.array([0, 1, 2], jnp.int32)
+    rows = her.relabelled(env, buf, idx, jax.random.PRNGKey(3), k=10**9, strategy="final", terminal="success")
+    assert bool(jnp.all(rows["relabelled"]))
+    final = pos[3]  # the achieved goal of the episode's last step
+    np.testing.assert_array_equal(rows["goal"], np.broadcast_to(final, (3, 2)))
+    dist = np.linalg.norm(pos[1:] - final, axis=-1)  # 0.2236, 0.0224, 0 against the 0.05 radius
+    reward = (dist < 0.05).astype(np.float32)
+    np.testing.assert_array_equal(reward, [0.0, 1.0, 1.0])
+    np.testing.assert_array_equal(rows["reward"], reward)
+    np.testing.assert_array_equal(rows["terminal"], reward > 0)
+
+    gamma = 0.9
+    spec = td3.TD3Spec(obs_dim=4, action_dim=2, hidden=8, layers=2, batch_size=3)
+    st = td3.init(spec, jax.random.PRNGKey(0), {"gamma": gamma, "target_noise": 0.0})
+    st = st.replace(target_critic_params=jax.tree.map(lambda p: 0.5 * p, st.critic_params))  # targets differ
+    _, m = td3.critic_update(spec, st, to_td3_batch(rows), jax.random.PRNGKey(1))
+
+    s, s2 = np.concatenate([pos[:3], np.broadcast_to(final, (3, 2))], -1), np.concatenate(
+        [pos[1:], np.broadcast_to(final, (3, 2))], -1)
+    actor = st.target_actor_params["params"]["MLP_0"]
+    a2 = np.tanh(_mlp_np(actor, s2))
+    critic_p = st.critic_params["params"]["VmapMLP_0"]
+    target_p = st.target_critic_params["params"]["VmapMLP_0"]
+    q_next = np.min([_mlp_np(target_p, np.concatenate([s2, a2], -1), c)[:, 0] for c in range(2)], axis=0)
+    y = reward + gamma * (1.0 - reward) * q_next  # rows 1 and 2 reach the goal: no bootstrap
+    q = [_mlp_np(critic_p, np.concatenate([s, traj["action"]], -1), c)[:, 0] for c in range(2)]
+    loss = sum(np.mean((qi - y) ** 2) for qi in q)
+    np.testing.assert_allclose(float(m["critic_loss"]), loss, rtol=1e-5)
+    np.testing.assert_allclose(float(m["q_mean"]), np.mean(q[0]), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(m["td_abs"], np.max(np.abs(np.stack(q) - y), axis=0), rtol=1e-5, atol=1e-6)
