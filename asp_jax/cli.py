@@ -196,14 +196,14 @@ def cmd_plot(args) -> int:
     for d in args.run_dirs:
         if not (d / "metrics.csv").is_file():
             raise UserError(f"{d}: no metrics.csv here; is this a run directory written by 'asp-jax train'?")
-    if (args.at or args.metric != "eval_success") and not args.table:
-        raise UserError("--at and --metric choose what --table prints; add --table (figures take neither)")
+    if (args.at or args.metric != "eval_success" or args.compare) and not args.table:
+        raise UserError("--at, --metric and --compare choose what --table prints; add --table (figures take none)")
     if args.metric not in plots.TABLE_COLUMNS:
         raise UserError(f"--metric {args.metric}: not a metrics.csv column; expected one of "
                         f"{', '.join(plots.TABLE_COLUMNS)}")
     if args.table:
         rows = plots.summary_table(list(args.run_dirs), tuple(args.at), column=args.metric)
-        print(plots.markdown_table(rows, tuple(args.at)))
+        print(plots.markdown_table(rows, tuple(args.at), compare=args.compare))
         return 0
     out = args.out or (args.run_dirs[0] / "plots")
     for p in plots.plot_runs(list(args.run_dirs), out):
@@ -320,6 +320,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="with --table: also the value at these episodes per seed, e.g. --at 4000,10000")
     p.add_argument("--metric", default="eval_success", metavar="COLUMN",
                    help="with --table: the metrics.csv column to tabulate instead of eval_success, e.g. goal_coverage")
+    p.add_argument("--compare", action="store_true",
+                   help="with --table: every run against the first, at the last --at episode (exact permutation "
+                        "test over seeds, Holm-corrected, and the probability of improvement)")
     p.set_defaults(func=cmd_plot)
 
     p = sub.add_parser("render", help="video of a trained UR3e run: Bob reaching goals (and Alice proposing them)")

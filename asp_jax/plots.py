@@ -32,6 +32,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
+from asp_jax import stats
 from asp_jax.rundir import TABLE_COLUMNS, read_config_dict, read_curriculum, read_metrics_table, without_seed_ids
 
 SMOOTH = 5  # evaluations in the moving average (thesis)
@@ -411,6 +412,7 @@ def summary_table(run_dirs: list[Path], at_episodes: tuple[int, ...] = (), colum
             mean, std = (float(v[0]) for v in _nanstats(last[:, None]))
             if col == column:
                 row[f"{col}_mean"], row[f"{col}_std"] = mean, std
+                row["last_values"] = [None if not np.isfinite(v) else float(v) for v in last]
             else:
                 row[col] = mean
         row["at"] = {}
@@ -425,26 +427,51 @@ def summary_table(run_dirs: list[Path], at_episodes: tuple[int, ...] = (), colum
     return rows
 
 
-def markdown_table(rows: list[dict], at_episodes: tuple[int, ...] = ()) -> str:
-    """``summary_table`` rows as a Markdown table: the column's mean ± std over seeds (per-seed values in
-    brackets) at each episode of ``at_episodes`` and at the last evaluation; "–" where no seed got there."""
-    def cell(mean, std, values=None):
-        if not np.isfinite(mean):
+def _values(r: dict, episode: int | None) -> np.ndarray:
+    vals = r["at"][episode]["values"] if episode is not None else r["last_values"]
+    return np.array([np.nan if v is None else v for v in vals], np.float64)
+
+
+def markdown_table(rows: list[dict], at_episodes: tuple[int, ...] = (), compare: bool = False) -> str:
+    """``summary_table`` rows as a Markdown table: the column's mean ± population std over seeds, its BCa
+    bootstrap 95 % CI over seeds and the per-seed values at each episode of ``at_episodes`` and at the last
+    evaluation, and the interquartile mean at the compared episode (the last of ``at_episodes``, else each
+    seed's last evaluation); "–" where no seed got there. ``compare``: a second table, every row against the
+    first (``asp_jax.stats.compare``: exact permutation p, Holm-adjusted over the table, P(row > first))."""
+    def cell(vals):
+        v = stats.finite(vals)
+        if not len(v):
             return "–"
-        got = [v for v in (values or []) if v is not None]
-        each = f" ({', '.join(f'{v:.2f}' for v in got)})" if values else ""
-        short = f", {len(got)} of {len(values)} seeds" if values and len(got) < len(values) else ""
-        return f"{mean:.2f} ± {std:.2f}{each}{short}"
+        s = stats.summary(v)
+        lo, hi = s["ci"]
+        short = f", {len(v)} of {len(vals)} seeds" if len(v) < len(vals) else ""
+        return f"{s['mean']:.2f} ± {s['std']:.2f}, CI [{lo:.2f}, {hi:.2f}] ({', '.join(f'{x:.2f}' for x in v)}){short}"
 
     column = rows[0]["column"] if rows else "eval_success"
     name = column.replace("_", " ")
-    head = ["run", "seeds"] + [f"{name} at {e:,}" for e in at_episodes] + ["last evaluation (episode)"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    at = at_episodes[-1] if at_episodes else None
+    where = f"at {at:,}" if at is not None else "at the last evaluation"
+    head = (["run", "seeds"] + [f"{name} at {e:,}" for e in at_episodes] + ["last evaluation (episode)"]
+            + [f"IQM {where}"])
+    lines = [f"{name}: mean ± population std over seeds, BCa bootstrap 95 % CI of the mean, per-seed values", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
-        ats = [cell(r["at"][e]["mean"], r["at"][e]["std"], r["at"][e]["values"]) for e in at_episodes]
-        last = cell(r[f"{column}_mean"], r[f"{column}_std"])
-        ep = f" ({r['episode']:,.0f})" if np.isfinite(r["episode"]) else ""
-        lines.append("| " + " | ".join([r["label"], str(r["seeds"]), *ats, last + ep]) + " |")
+        ats = [cell(_values(r, e)) for e in at_episodes]
+        last = cell(_values(r, None))
+        ep = f" ({r['episode']:,.0f})" if np.isfinite(r["episode"]) and last != "–" else ""
+        q = stats.iqm(_values(r, at))
+        lines.append("| " + " | ".join([r["label"], str(r["seeds"]), *ats, last + ep,
+                                        f"{q:.2f}" if np.isfinite(q) else "–"]) + " |")
+    if compare and len(rows) > 1:
+        ref = rows[0]
+        res = stats.compare([(r["label"], _values(r, at), ref["label"], _values(ref, at)) for r in rows[1:]])
+        lines += ["", f"{name} {where}, each run against {ref['label']}: exact permutation test of the "
+                  f"difference of means, Holm-corrected over these {len(res)} comparisons", "",
+                  "| run | difference | p | p (Holm) | P(run > reference) | verdict |", "|---|---|---|---|---|---|"]
+        fmt = lambda x, f=".3f": format(x, f) if np.isfinite(x) else "–"
+        for c in res:
+            lines.append(f"| {c['a']} | {c['diff']:+.2f} | {fmt(c['p'])} | {fmt(c['p_holm'])} | "
+                         f"{fmt(c['p_improve'], '.2f')} | {c['verdict']} |")
     return "\n".join(lines)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from asp_jax import plots, rundir
+from asp_jax import plots, rundir, stats
 from tests._rundir import write_run_dir
 from tests._tiny import HANG_GUARD_S
 
@@ -128,11 +128,14 @@ def test_table_at_equal_episodes_compares_runs_of_unequal_length(tmp_path):
     assert rows[0]["at"][600]["mean"] == pytest.approx(rows[0]["eval_success_mean"])  # its last evaluation
     assert rows[1]["at"][600]["values"] == [None, None] and np.isnan(rows[1]["at"][600]["mean"])
     table = plots.markdown_table(rows, (300, 600)).splitlines()
-    assert table[0] == "| run | seeds | eval success at 300 | eval success at 600 | last evaluation (episode) |"
-    cells = [c.strip() for c in table[2].split("|")[1:-1]]
+    assert table[0].startswith("eval success: mean ± population std over seeds, BCa bootstrap 95 % CI")
+    assert table[2] == ("| run | seeds | eval success at 300 | eval success at 600 | last evaluation (episode) "
+                        "| IQM at 600 |")
+    cells = [c.strip() for c in table[4].split("|")[1:-1]]
     assert cells[:2] == ["long", "3"]
-    assert cells[2].startswith(f"{np.mean(at300):.2f} ± {np.std(at300):.2f} (")
-    assert [c.strip() for c in table[3].split("|")[1:-1]][3] == "–"
+    lo, hi = stats.bootstrap_ci(at300)
+    assert cells[2].startswith(f"{np.mean(at300):.2f} ± {np.std(at300):.2f}, CI [{lo:.2f}, {hi:.2f}] (")
+    assert [c.strip() for c in table[5].split("|")[1:-1]][3] == "–"
     out = subprocess.run([sys.executable, "-m", "asp_jax.cli", "plot", str(long), str(short), "--table",
                           "--at", "300,600"], capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert out.returncode == 0, out.stderr
@@ -161,8 +164,8 @@ def test_table_of_another_metrics_column(tmp_path, capsys):
     assert cli.main(["plot", str(asp), str(rnd), "--table", "--at", "300", "--metric", "goal_coverage"]) == 0
     table = capsys.readouterr().out.strip().splitlines()
     assert table == plots.markdown_table([a, r], (300,)).splitlines()
-    assert table[0] == "| run | seeds | goal coverage at 300 | last evaluation (episode) |"
-    assert table[3].split("|")[3].strip() == "–"
+    assert table[2] == "| run | seeds | goal coverage at 300 | last evaluation (episode) | IQM at 300 |"
+    assert table[5].split("|")[3].strip() == "–"
     for argv, msg in ((["--table", "--metric", "goal_cover"], "not a metrics.csv column"),
                       (["--metric", "goal_coverage"], "add --table"), (["--at", "300"], "add --table")):
         assert cli.main(["plot", str(asp), *argv]) == 2
