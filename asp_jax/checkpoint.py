@@ -38,11 +38,12 @@ def latest_step(run_dir: Path) -> int | None:
 
 
 def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: int | None = None,
-            ignore: tuple[str, ...] = (), normalize=None):
+            ignore: tuple[str, ...] = (), normalize=None, check_meta=None):
     """Restores (state, meta) of ``step`` (default: latest) into the structure of ``like``. ``ignore``
     names dotted config fields (e.g. ``train.episodes``) that may differ from ``expect_config``;
     ``normalize(saved_config_dict)`` completes a saved config before the comparison (e.g. with the
-    defaults of fields added after it was written)."""
+    defaults of fields added after it was written); ``check_meta(meta)`` returns a reason to refuse
+    (e.g. another layout of the state), or None."""
     run_dir = Path(run_dir)
     step = latest_step(run_dir) if step is None else step
     if step is None:
@@ -50,6 +51,9 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
     abstract = jax.tree.map(_abstract, like)
     with _manager(run_dir, create=False) as mngr:
         meta = mngr.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
+        reason = None if check_meta is None else check_meta(meta)
+        if reason:
+            raise CheckpointMismatch(f"{run_dir}: checkpoint {step} {reason}; refusing to resume")
         if expect_config is not None:
             saved = meta.get("config") or {}
             if normalize is not None:

@@ -198,9 +198,9 @@ def cmd_plot(args) -> int:
             raise UserError(f"{d}: no metrics.csv here; is this a run directory written by 'asp-jax train'?")
     if (args.at or args.metric != "eval_success" or args.compare) and not args.table:
         raise UserError("--at, --metric and --compare choose what --table prints; add --table (figures take none)")
-    if args.metric not in plots.TABLE_COLUMNS:
+    if args.metric not in plots.table_columns():
         raise UserError(f"--metric {args.metric}: not a metrics.csv column; expected one of "
-                        f"{', '.join(plots.TABLE_COLUMNS)}")
+                        f"{', '.join(plots.table_columns())}")
     if args.table:
         rows = plots.summary_table(list(args.run_dirs), tuple(args.at), column=args.metric)
         print(plots.markdown_table(rows, tuple(args.at), compare=args.compare))
@@ -215,6 +215,18 @@ def cmd_render(args) -> int:
     from asp_jax import rollout_video
 
     print(rollout_video.render_run(args.run_dir, args.out, episodes=args.episodes, seed=args.seed))
+    return 0
+
+
+def cmd_report(args) -> int:
+    from asp_jax import report
+
+    issues = report.run(args.registry, args.results, check=args.check)
+    for line in issues:
+        print(line, file=sys.stderr)
+    if issues:
+        return 1
+    print(f"{args.results}: tables {'match the data' if args.check else 'written'} ({args.registry})")
     return 0
 
 
@@ -331,6 +343,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=4, help="goals to show (default 4)")
     p.add_argument("--seed", type=int, help="which seed of the run (default: the first)")
     p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("report", help="write RESULTS.md's tables from docs/results.yaml and docs/data (--check: "
+                                      "compare only, non-zero if they differ or a row lacks its data)")
+    p.add_argument("--registry", type=Path, default=Path("docs/results.yaml"))
+    p.add_argument("--results", type=Path, default=Path("docs/RESULTS.md"))
+    p.add_argument("--check", action="store_true", help="write nothing; exit 1 on any difference or problem")
+    p.set_defaults(func=cmd_report)
 
     p = sub.add_parser(
         "bench", help="run a benchmark: env (MJX vs MuJoCo C), learner (TD3 updates vs the CPU's peak), "

@@ -49,6 +49,22 @@ _Loader.add_implicit_resolver(
 )
 
 
+def _mapping_without_duplicates(loader, node, deep=False):
+    """A YAML mapping whose keys are distinct: PyYAML keeps the last of repeated keys without a word."""
+    loader.flatten_mapping(node)
+    seen: dict = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {key!r} (first at line {seen[key]})", key_node.start_mark)
+        seen[key] = key_node.start_mark.line + 1
+    return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+
+_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_duplicates)
+
+
 def yaml_load(text: str):
     """YAML text to Python values with YAML 1.2 floats (``1e-4`` is a number)."""
     return yaml.load(text, Loader=_Loader)
@@ -64,8 +80,8 @@ def _f(default, *, doc: str = "", lo=None, hi=None, lo_open=False, hi_open=False
     return field(default=default, metadata=meta)
 
 
-ENV_NAMES = ("pointmass", "ur3e", "pendulum")
-CURRICULA = ("none", "random", "asp", "her", "vds", "mega")
+ENV_NAMES = ["pointmass", "ur3e", "pendulum"]  # asp_jax.envs.register adds a new env's name
+CURRICULA = ["none", "random", "asp", "her", "vds", "mega"]  # curricula.register adds a new teacher's name
 
 
 @dataclass(frozen=True)
@@ -232,7 +248,7 @@ class Config:
     td3: TD3Config = field(default_factory=TD3Config)
     curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
-    name: str = _f("experiment", doc="experiment name, used for output folders")
+    name: str = _f("experiment", doc="experiment name, used for output folders: no / or \\, not starting with a dot")
 
     def replace(self, **overrides: Any) -> Config:
         """``cfg.replace(**{"td3.actor_lr": 3e-4})``: a validated copy with dotted overrides."""
@@ -387,6 +403,9 @@ def _cross_checks(cfg: Config, source: str) -> None:
             f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide train.num_envs x "
             f"ppo.max_steps ({steps}), the padded steps of Alice's update"
         )
+    if not cfg.name or cfg.name.startswith(".") or any(c in cfg.name for c in "/\\") or not cfg.name.isprintable():
+        raise ConfigError(f"{source}: name = {cfg.name!r}: must be a plain name (no / or \\, not starting with "
+                          "a dot): it names the run's folder under runs/")
     ids = cfg.train.seed_ids
     if ids and (len(set(ids)) != len(ids) or max(ids) >= cfg.train.seeds):
         raise ConfigError(

@@ -31,7 +31,8 @@ def evaluate_bob(
     ``n_goals`` goals. ``action_change`` is the mean over episodes of the mean ``||a_t - a_{t-1}||_2``
     between consecutive actions of one episode, in policy units ([-1, 1] per dimension, so at most
     ``2 sqrt(action_dim)``): how shaky Bob's motion is (thesis §7.3.2 on BC). NaN if no episode took two
-    steps."""
+    steps. An env with ``eval_metrics(goals [N, goal_dim], success [N]) -> {name: scalar}`` adds its own
+    (e.g. success on a harder part of the goal space), written to metrics.csv as ``eval_<name>``."""
     k_goal, k_init, k_reset = jax.random.split(key, 3)
     goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, n_goals))
     if init == "home":
@@ -61,4 +62,5 @@ def evaluate_bob(
         "action_change": jnp.nanmean(per_episode),  # NaN when no episode took two steps
         "goals": goals,
         "goal_success": res.success,
+        "env": env.eval_metrics(goals, res.success) if hasattr(env, "eval_metrics") else {},
     }

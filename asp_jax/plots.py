@@ -33,7 +33,7 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
 from asp_jax import stats
-from asp_jax.rundir import TABLE_COLUMNS, read_config_dict, read_curriculum, read_metrics_table, without_seed_ids
+from asp_jax.rundir import read_config_dict, read_curriculum, read_metrics_table, table_columns, without_seed_ids
 
 SMOOTH = 5  # evaluations in the moving average (thesis)
 REACHED, MISSED = "#1a9641", "#d7191c"
@@ -396,8 +396,8 @@ def summary_table(run_dirs: list[Path], at_episodes: tuple[int, ...] = (), colum
     with a finite value; and for each ``E`` of ``at_episodes`` the per-seed value at episode ``E``
     (``at[E]``: ``values``, ``mean``, ``std`` over the seeds that reached it, Bob's mean ``env_steps`` per
     seed there), so runs of unequal length compare at equal length."""
-    if column not in TABLE_COLUMNS:
-        raise ValueError(f"{column!r} is not a metrics.csv column; expected one of {', '.join(TABLE_COLUMNS)}")
+    if column not in table_columns():
+        raise ValueError(f"{column!r} is not a metrics.csv column; expected one of {', '.join(table_columns())}")
     rows = []
     for r in load_runs([Path(p) for p in run_dirs]):
         row: dict = {"label": r.label, "run_dir": str(r.path), "env": r.env, "curriculum": r.curriculum,

@@ -1,4 +1,5 @@
-"""Bob's goal-conditioned episode as a fixed-length masked scan (thesis Algorithm 3).
+"""Bob's goal-conditioned episode as a fixed-length masked scan (thesis Algorithm 3), and its rows in his
+replay (``bob_example``, ``bob_rows``).
 
 Bob acts on ``s || g`` from a given initial env state until he reaches ``g`` or his time limit
 ``T`` (static). Steps after the episode ended are still computed (static shapes) but masked out and the
@@ -83,3 +84,26 @@ def bob_episode(
         final_achieved=achieved,
     )
     return traj, result, final
+
+
+def bob_example(env) -> dict:
+    """One row of Bob's replay: raw obs and goal kept apart so HER can swap the goal."""
+    f = jnp.float32
+    return {
+        "obs": jnp.zeros(env.obs_dim, f), "action": jnp.zeros(env.action_dim, f), "reward": jnp.zeros((), f),
+        "next_obs": jnp.zeros(env.obs_dim, f), "terminal": jnp.zeros((), bool),
+        "goal": jnp.zeros(env.goal_dim, f), "achieved_next": jnp.zeros(env.goal_dim, f),
+        "ep_t": jnp.zeros((), jnp.int32), "ep_len": jnp.zeros((), jnp.int32),
+    }
+
+
+def bob_rows(traj: BobTrajectory, res: EpisodeResult, goals: jax.Array) -> dict:
+    """Bob's [B, T] episodes in the layout of ``bob_example``."""
+    shape = traj.mask.shape
+    return {
+        "obs": traj.obs, "action": traj.action, "reward": traj.reward, "next_obs": traj.next_obs,
+        "terminal": traj.terminal, "goal": jnp.broadcast_to(goals[:, None], traj.achieved_next.shape),
+        "achieved_next": traj.achieved_next,
+        "ep_t": jnp.broadcast_to(jnp.arange(shape[-1], dtype=jnp.int32), shape),
+        "ep_len": jnp.broadcast_to(res.length[:, None], shape),
+    }

@@ -1,9 +1,10 @@
 """``asp-jax render RUN_DIR --out video.mp4``: episodes of a trained UR3e run as a video.
 
-Bob (deterministic) reaches goals sampled from the target goal space from the home pose; for ASP runs
-each of Bob's episodes is preceded by Alice (stochastic, as in training) proposing the goal from the same
-initial state. Joint angles come from the observations (one frame per 0.1 s decision, so ``fps=10`` is
-real time) and are drawn by :func:`asp_jax.render.render_trajectories`.
+Bob (deterministic) reaches goals from the home pose, each proposed there by the run's teacher
+(``curricula.base.Teacher.show``): a target-space goal, or for ASP Alice (stochastic, as in training)
+reaching it first, whose episode is drawn before Bob's. Joint angles come from the observations (one
+frame per 0.1 s decision, so ``fps=10`` is real time) and are drawn by
+:func:`asp_jax.render.render_trajectories`.
 """
 
 from __future__ import annotations
@@ -15,8 +16,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from asp_jax import render, rundir, train
-from asp_jax.agents import ppo, td3
-from asp_jax.curricula import asp
+from asp_jax.agents import td3
 from asp_jax.envs.ur3e import task as ur3e_task
 from asp_jax.errors import UserError
 from asp_jax.rollout import bob_episode
@@ -30,31 +30,25 @@ def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, 
     prog, state, _ = train.restore(run_dir)
     env = prog.env
     bob = jax.tree.map(lambda x: x[i], state.bob)
-    alice = None if state.alice is None else jax.tree.map(lambda x: x[i, 0], state.alice)
+    teacher = jax.tree.map(lambda x: x[i], state.teacher)
     home = env.home_init()
 
     def one(k):
-        k_goal, k_alice, k_bob = jax.random.split(k, 3)
-        goal = env.sample_goal(k_goal)
-        alice_obs = jnp.zeros((cfg.ppo.max_steps, env.obs_dim))
-        alice_mask = jnp.zeros((cfg.ppo.max_steps,), bool)
-        if alice is not None:
-            s0 = env.reset(k_alice, init=home, goal=jnp.zeros(env.goal_dim))
-            act_a = lambda o, kk: ppo.act(prog.alice_spec, alice, o, kk)
-            traj_a, _, goal = asp.alice_episode(env, act_a, s0, cfg.ppo.max_steps, jnp.int32(cfg.ppo.max_steps),
-                                                key=k_alice, **asp.stop_rule(cfg.curriculum))
-            alice_obs, alice_mask = traj_a.env_next_obs, traj_a.moved
+        k_teacher, k_bob = jax.random.split(k)
+        goal, teacher_obs, teacher_mask = prog.teacher.show(teacher, home, k_teacher)
+        if teacher_obs is None:
+            teacher_obs, teacher_mask = jnp.zeros((1, env.obs_dim)), jnp.zeros((1,), bool)
         s = env.reset(k_bob, init=home, goal=goal)
         traj_b, res, _ = bob_episode(env, lambda o, _k: td3.act(prog.bob_spec, bob, o), s, goal, cfg.td3.max_steps,
                                      k_bob)
-        return s.obs, traj_b.next_obs, traj_b.mask, alice_obs, alice_mask, goal, res.success
+        return s.obs, traj_b.next_obs, traj_b.mask, teacher_obs, teacher_mask, goal, res.success
 
     outs = jax.device_get(jax.jit(jax.vmap(one))(jax.random.split(jax.random.PRNGKey(key), episodes)))
     obs0, obs_b, mask_b, obs_a, mask_a, goals, success = (np.asarray(x) for x in outs)
     eps = []
     for e in range(episodes):
         start = obs0[e][None, :6]
-        if alice is not None:
+        if mask_a[e].any():  # the teacher played an episode to propose it
             qa = np.concatenate([start, obs_a[e][mask_a[e], :6]])
             eps.append({"qpos": qa, "goal": goals[e], "label": f"proposing goal {e + 1}",
                         "success": bool(success[e]), "role": "alice"})

@@ -4,9 +4,9 @@ Layout (``asp-jax train CONFIG --out DIR``)::
 
     config.yaml            the resolved config (what ``--resume`` runs)
     versions.json          package versions and the machine
-    metrics.csv            one row per seed and evaluation, columns ``METRIC_COLUMNS``
+    metrics.csv            one row per seed and evaluation: Bob's ``METRIC_COLUMNS``, then the teacher's
     curriculum/goals_<first episode, 9 digits>.npz   per chunk: episode [E], goal [S, E, goal_dim],
-                           success [S, E], from_alice [S, E]
+                           success [S, E], from_alice [S, E] (the teacher chose the goal)
     checkpoints/<chunk>/   orbax checkpoints (state and meta, ``asp_jax.checkpoint``)
     sweep_group.json       only in a group of an ``asp-jax sweep`` (per-trial seeds; not resumable)
     summary.json           final results
@@ -30,24 +30,32 @@ from typing import Any
 import numpy as np
 import yaml
 
-from asp_jax import checkpoint
+from asp_jax import checkpoint, curricula
 from asp_jax import config as C
 from asp_jax.errors import RunError, RunFileError, UserError
 from asp_jax.files import atomic_save_npz, atomic_write_json, atomic_write_text, read_text
 
+# Bob's columns, in every run; a teacher adds its own (``curricula.base.Teacher.int_columns``, ``.columns``)
 METRIC_COLUMNS = [
-    "seed", "episode", "env_steps", "alice_env_steps", "wall_time", "eval_success", "train_success",
-    "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss", "td3_actor_loss", "td3_q",
-    "ppo_loss", "ppo_entropy", "eval_time_to_goal", "eval_final_distance", "alice_reward", "td3_updates",
-    "ppo_value_loss", "goal_coverage", "goal_entropy", "alice_goal_success", "td3_bc_loss", "td3_q_filter_kept",
+    "seed", "episode", "env_steps", "wall_time", "eval_success", "train_success", "bob_ep_len",
+    "td3_critic_loss", "td3_actor_loss", "td3_q", "eval_time_to_goal", "eval_final_distance", "td3_updates",
+    "goal_coverage", "goal_entropy", "alice_goal_success", "td3_bc_loss", "td3_q_filter_kept",
 ]
-INT_COLUMNS = ("seed", "episode", "env_steps", "alice_env_steps")
-# what `asp-jax plot --table --metric` can tabulate: every column but the row's keys and its clock
-TABLE_COLUMNS = tuple(c for c in METRIC_COLUMNS if c not in ("seed", "episode", "env_steps", "wall_time"))
-# iteration metrics averaged over a chunk into a row (NaN where a curriculum has none)
-ITER_COLUMNS = ("train_success", "alice_ep_len", "bob_ep_len", "alice_window", "td3_critic_loss",
-                "td3_actor_loss", "td3_q", "ppo_loss", "ppo_entropy", "alice_reward", "td3_updates",
-                "ppo_value_loss", "td3_bc_loss", "td3_q_filter_kept")
+# iteration metrics of Bob averaged over a chunk into a row (NaN where a run has none)
+ITER_COLUMNS = ("train_success", "bob_ep_len", "td3_critic_loss", "td3_actor_loss", "td3_q", "td3_updates",
+                "td3_bc_loss", "td3_q_filter_kept")
+
+
+def known_columns() -> list[str]:
+    """Bob's columns and every registered teacher's: what a reader of any run may find."""
+    return list(dict.fromkeys(METRIC_COLUMNS + list(curricula.metric_columns())))
+
+
+def table_columns() -> tuple[str, ...]:
+    """What ``asp-jax plot --table --metric`` can tabulate: every known column but a row's keys and clock."""
+    return tuple(c for c in known_columns() if c not in ("seed", "episode", "env_steps", "wall_time"))
+
+
 SINGLE_TASK = ("curriculum.name = 'none' (single-task Pendulum) is learner validation, not a curriculum run: "
                "python bench/validate_learners.py")
 
@@ -92,7 +100,10 @@ def create(out_dir: Path, cfg: C.Config, versions: dict | None, write: bool = Tr
     if (out_dir / "metrics.csv").exists() or (out_dir / "checkpoints").exists():
         raise RunError(f"{out_dir}: already holds a run; use --resume {out_dir} or another --out")
     if write:
-        out_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise RunError(f"{out_dir}: cannot create the run directory: {e.strerror or e}") from None
         write_config(out_dir, cfg)
         atomic_write_json(out_dir / "versions.json", versions or {})
 
@@ -141,16 +152,20 @@ def seed_index(cfg: C.Config, seed: int, run_dir: Path) -> int:
 # -- metrics -------------------------------------------------------------------------------------------
 
 
-def chunk_rows(out: dict, seeds: np.ndarray, wall: float) -> list[dict]:
-    """One metrics row per seed from a chunk's outputs (iteration metrics averaged over the chunk)."""
+def chunk_rows(out: dict, seeds: np.ndarray, wall: float, teacher_columns: tuple[str, ...] = ()) -> list[dict]:
+    """One metrics row per seed from a chunk's outputs: Bob's columns, the env's evaluation metrics
+    (``eval_<name>``, ``evaluate.evaluate_bob``), the teacher's counters (integers, ``out["counters"]``), then
+    ``teacher_columns`` of the iteration metrics (averaged over the chunk)."""
     it, ev = out["iter"], out["eval"]
     rows = []
     for i, seed in enumerate(seeds):
         row = {"seed": int(seed), "episode": int(out["episodes"][i]), "env_steps": int(out["env_steps"][i]),
-               "alice_env_steps": int(out["alice_env_steps"][i]), "wall_time": round(wall, 3),
-               "eval_success": float(ev["success"][i]), "eval_time_to_goal": float(ev["time_to_goal"][i]),
+               "wall_time": round(wall, 3), "eval_success": float(ev["success"][i]),
+               "eval_time_to_goal": float(ev["time_to_goal"][i]),
                "eval_final_distance": float(ev["final_distance"][i])}
-        for name in ITER_COLUMNS:
+        row |= {f"eval_{name}": float(v[i]) for name, v in ev.get("env", {}).items()}  # the env's own
+        row |= {name: int(v[i]) for name, v in out.get("counters", {}).items()}
+        for name in ITER_COLUMNS + tuple(teacher_columns):
             v = np.asarray(it[name][i], np.float64) if name in it else np.full(0, np.nan)
             v = v[np.isfinite(v)]
             row[name] = float(v.mean()) if v.size else math.nan
@@ -159,17 +174,27 @@ def chunk_rows(out: dict, seeds: np.ndarray, wall: float) -> list[dict]:
     return rows
 
 
-def write_rows(run_dir: Path, rows: list[dict]) -> None:
+def write_rows(run_dir: Path, rows: list[dict], columns: list[str] | tuple[str, ...] = ()) -> None:
+    """``metrics.csv``: Bob's columns, then ``columns`` (the teacher's) and any other the rows hold."""
+    names = list(dict.fromkeys(METRIC_COLUMNS + list(columns) + [k for r in rows for k in r]))
     buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=METRIC_COLUMNS, lineterminator="\n")
+    w = csv.DictWriter(buf, fieldnames=names, lineterminator="\n")
     w.writeheader()
     for r in rows:
-        w.writerow({k: r.get(k, math.nan) for k in METRIC_COLUMNS})
+        w.writerow({k: r.get(k, math.nan) for k in names})
     atomic_write_text(Path(run_dir) / "metrics.csv", buf.getvalue())
 
 
+def _number(text: str) -> int | float:
+    """A metrics value: an integer where it is written as one (counters), else a float."""
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
 def read_rows(run_dir: Path) -> list[dict]:
-    """``metrics.csv`` as dicts (ints for ``INT_COLUMNS``, floats else); [] when there is none yet."""
+    """``metrics.csv`` as dicts (ints where written as integers, floats else); [] when there is none yet."""
     path = Path(run_dir) / "metrics.csv"
     if not path.exists():
         return []
@@ -179,7 +204,7 @@ def read_rows(run_dir: Path) -> list[dict]:
         if not {"seed", "episode"} <= set(reader.fieldnames or ()):
             raise ValueError(f"header {reader.fieldnames} lacks seed, episode")
         # a short row gives None, a long one a None key: both fail the conversions (TypeError)
-        return [{k: (int(v) if k in INT_COLUMNS else float(v)) for k, v in r.items()} for r in reader]
+        return [{k: _number(v) for k, v in r.items()} for r in reader]
     except OSError as e:
         raise RunError(str(e)) from None  # read_text names the file and the reason
     except (ValueError, TypeError) as e:
@@ -189,7 +214,7 @@ def read_rows(run_dir: Path) -> list[dict]:
 
 def read_metrics_table(run_dir: Path) -> dict[str, np.ndarray]:
     """``metrics.csv`` column by column ([rows] float arrays, NaN for blanks), for readers that must also
-    take other versions' files (plots): every ``METRIC_COLUMNS`` entry (NaN where absent) and any other."""
+    take other versions' files (plots): every ``known_columns`` entry (NaN where absent) and any other."""
     csv_path = Path(run_dir) / "metrics.csv"
     if not csv_path.is_file():
         raise FileNotFoundError(f"{csv_path}: no metrics.csv, so {csv_path.parent} is not a run directory "
@@ -221,7 +246,7 @@ def read_metrics_table(run_dir: Path) -> dict[str, np.ndarray]:
         raise RunFileError(f"{csv_path}: no evaluation rows yet (only a header)")
     data = np.asarray(rows, dtype=np.float64)
     cols = {h: data[:, i] for i, h in enumerate(header)}
-    return {c: cols.get(c, np.full(len(data), np.nan)) for c in dict.fromkeys(METRIC_COLUMNS + header)}
+    return {c: cols.get(c, np.full(len(data), np.nan)) for c in dict.fromkeys(known_columns() + header)}
 
 
 # -- curriculum ----------------------------------------------------------------------------------------
@@ -292,8 +317,22 @@ def truncate(run_dir: Path, episodes_done: int) -> None:
 # -- checkpoints ---------------------------------------------------------------------------------------
 
 
-def save_checkpoint(run_dir: Path, chunk: int, state: Any, cfg: C.Config, wall: float) -> None:
-    checkpoint.save(run_dir, chunk, state, {"chunk": chunk, "config": C.to_dict(cfg), "wall_time": wall})
+def save_checkpoint(run_dir: Path, chunk: int, state: Any, cfg: C.Config, wall: float, layout: int) -> None:
+    """Checkpoint ``chunk``; ``layout`` is the state's (``program.STATE_LAYOUT``)."""
+    checkpoint.save(run_dir, chunk, state, {"chunk": chunk, "config": C.to_dict(cfg), "wall_time": wall,
+                                            "state_layout": layout})
+
+
+def _layout_check(layout: int):
+    """Why a checkpoint's state is not in ``layout`` (None if it is): layout 1 (no ``state_layout``) held
+    ASP's state in the program's own fields, before teachers held their own (issue 38)."""
+    def check(meta: dict) -> str | None:
+        got = meta.get("state_layout", 1)
+        if got == layout:
+            return None
+        return (f"holds the training state in layout {got} (written by an asp_jax before teachers held their "
+                f"own state), this version reads layout {layout}; train it again, or resume it with that version")
+    return check
 
 
 def _with_defaults(saved: dict) -> dict:
@@ -305,13 +344,15 @@ def _with_defaults(saved: dict) -> dict:
         return saved
 
 
-def restore_checkpoint(run_dir: Path, like: Any, cfg: C.Config, any_episodes: bool = True) -> tuple[Any, dict]:
-    """(state, meta) of the latest checkpoint in the structure of ``like``; one line if it is missing or
-    was written with another config. The episode total does not shape a checkpoint's state, and
-    ``train --resume DIR --episodes M`` leaves checkpoints written under the old total, so
-    ``any_episodes`` ignores ``train.episodes``."""
+def restore_checkpoint(run_dir: Path, like: Any, cfg: C.Config, layout: int,
+                       any_episodes: bool = True) -> tuple[Any, dict]:
+    """(state, meta) of the latest checkpoint in the structure of ``like``; one line if it is missing, was
+    written with another config or holds another ``layout`` of the state. The episode total does not shape
+    a checkpoint's state, and ``train --resume DIR --episodes M`` leaves checkpoints written under the old
+    total, so ``any_episodes`` ignores ``train.episodes``."""
     try:
         return checkpoint.restore(run_dir, like, expect_config=C.to_dict(cfg),
-                                  ignore=("train.episodes",) if any_episodes else (), normalize=_with_defaults)
+                                  ignore=("train.episodes",) if any_episodes else (), normalize=_with_defaults,
+                                  check_meta=_layout_check(layout))
     except (checkpoint.CheckpointMismatch, FileNotFoundError) as e:
         raise RunError(str(e)) from None

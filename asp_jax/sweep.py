@@ -222,11 +222,9 @@ def _set_traced(state, prog, values: list[dict]):
     bob = state.bob.replace(hyper=state.bob.hyper.replace(
         actor_lr=col("td3.actor_lr", cfg.td3.actor_lr), expl_noise=col("td3.expl_noise", cfg.td3.expl_noise)))
     state = state.replace(bob=bob, train_freq=col("td3.train_freq", cfg.td3.train_freq))
-    if state.alice is not None:
-        ent = col("ppo.ent_coef", cfg.ppo.ent_coef)  # [T]; Alices carry a [num_alices] axis after the trial axis
-        hyper = state.alice.hyper.replace(ent_coef=jnp.broadcast_to(ent[:, None], state.alice.hyper.ent_coef.shape))
-        state = state.replace(alice=state.alice.replace(hyper=hyper))
-    return state
+    # the teacher's traced values (ASP: ppo.ent_coef into every Alice), one per trial
+    teacher = prog.teacher.with_hyper(state.teacher, {"ppo.ent_coef": col("ppo.ent_coef", cfg.ppo.ent_coef)})
+    return state.replace(teacher=teacher)
 
 
 def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", rng_seed: int = 0,

@@ -1,8 +1,8 @@
 """TensorBoard scalars of a run (``asp-jax train --tensorboard``), written through the host loop's
 ``progress_fn`` into ``RUN/tensorboard/`` next to ``metrics.csv``, with tensorboardX (installed with brax).
 
-After every chunk, each metrics column (``asp_jax.rundir.METRIC_COLUMNS``: evaluation success as in
-thesis §7.1, Bob's and Alice's episode lengths, losses) as ``<column>`` (mean over seeds) and
+After every chunk, each metrics column (``asp_jax.rundir``: evaluation success as in thesis §7.1, Bob's
+episode lengths and losses, and the teacher's columns) as ``<column>`` (mean over seeds) and
 ``<column>/seed_<seed>``, at step = episodes per seed. ``tensorboard --logdir RUN`` shows them.
 """
 
@@ -14,9 +14,7 @@ from pathlib import Path
 import jax
 from tensorboardX import SummaryWriter
 
-from asp_jax.rundir import METRIC_COLUMNS
-
-SCALARS = [c for c in METRIC_COLUMNS if c not in ("seed", "episode")]
+KEYS = ("seed", "episode")
 
 
 class TensorBoard:
@@ -31,7 +29,7 @@ class TensorBoard:
         if self.writer is None:  # at the first chunk: a run refused before it leaves no directory
             self.writer = SummaryWriter(str(self.path))
         step = int(info["episodes"])
-        for col in SCALARS:
+        for col in dict.fromkeys(k for r in info["rows"] for k in r if k not in KEYS):
             values = {r["seed"]: float(r[col]) for r in info["rows"] if math.isfinite(r.get(col, math.nan))}
             if values:
                 self.writer.add_scalar(col, sum(values.values()) / len(values), step)

@@ -33,7 +33,7 @@ from jax.sharding import PartitionSpec as P
 from asp_jax import _runtime, replay, rundir, sharding
 from asp_jax import config as C
 from asp_jax.errors import RunError
-from asp_jax.program import Program, bob_example
+from asp_jax.program import STATE_LAYOUT, Program, bob_example
 
 PACKAGES = ["asp_jax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "brax", "optax", "flax", "chex", "orbax-checkpoint"]
 
@@ -111,7 +111,7 @@ def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: in
     like = jax.eval_shape(jax.vmap(prog.init), seeds)
     like = jax.tree.map(lambda x, sh: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sh), like,
                         sharding.leading_axis_sharding(mesh, like))
-    state, meta = rundir.restore_checkpoint(run_dir, like, cfg, any_episodes=episodes is not None)
+    state, meta = rundir.restore_checkpoint(run_dir, like, cfg, STATE_LAYOUT, any_episodes=episodes is not None)
     chunk = int(meta["chunk"])
     episodes_done = chunk * cfg.train.eval_every
     if chunk > prog.num_chunks:
@@ -130,7 +130,8 @@ def restore(run_dir: Path) -> tuple[Program, object, int]:
     cfg = rundir.read_config(run_dir)
     _runtime.configure_cache()
     prog = Program.build(cfg)
-    state, meta = rundir.restore_checkpoint(run_dir, jax.eval_shape(jax.vmap(prog.init), seed_array(cfg)), cfg)
+    like = jax.eval_shape(jax.vmap(prog.init), seed_array(cfg))
+    state, meta = rundir.restore_checkpoint(run_dir, like, cfg, STATE_LAYOUT)
     return prog, state, int(meta["chunk"])
 
 
@@ -234,7 +235,7 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
         compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
     seeds_np = np.asarray(fetch(seeds))
     rows = rundir.read_rows(out_dir) if main else []
-    steps_at_start = int(sum(np.sum(x) for x in fetch((state.env_steps, state.alice_env_steps))))
+    steps_at_start = int(np.sum(fetch(jax.jit(jax.vmap(prog.total_env_steps))(state))))
     t_start = time.perf_counter()
     steps_run = 0
     bar = _Progress(progress and main, total=cfg.train.episodes, done=start_chunk * cfg.train.eval_every,
@@ -246,10 +247,10 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
         state, out = compiled(state, seeds)
         out = fetch(out)
         wall = wall_offset + time.perf_counter() - t_start
-        new_rows = rundir.chunk_rows(out, seeds_np, wall)
+        new_rows = rundir.chunk_rows(out, seeds_np, wall, prog.teacher.columns)
         if main:
             rows += new_rows
-            rundir.write_rows(out_dir, rows)
+            rundir.write_rows(out_dir, rows, prog.metric_columns)
             rundir.write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
         if progress_fn is not None:
             info = {"chunk": c + 1, "episodes": (c + 1) * cfg.train.eval_every, "wall_time": wall,
@@ -258,9 +259,9 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
             stopped = progress_fn(info) is False
         last = c + 1 == prog.num_chunks or stopped
         if last or (ckpt_every and (c + 1) % ckpt_every == 0):
-            rundir.save_checkpoint(out_dir, c + 1, state, cfg, wall)
-        # env steps of Bob and Alice, all seeds, since this process started
-        steps_run = int(np.sum(out["env_steps"]) + np.sum(out["alice_env_steps"])) - steps_at_start
+            rundir.save_checkpoint(out_dir, c + 1, state, cfg, wall, STATE_LAYOUT)
+        # env steps of Bob and the teacher, all seeds, since this process started
+        steps_run = int(np.sum(out["env_steps"]) + np.sum(out["teacher_env_steps"])) - steps_at_start
         last_eval = np.asarray(out["eval"]["success"])
         rate = steps_run / max(time.perf_counter() - t_start, 1e-9)
         bar.update(cfg.train.eval_every, last_eval, rate)

@@ -33,8 +33,7 @@ def parts(prog):
 
     from asp_jax import diversity, replay
     from asp_jax.agents import td3
-    from asp_jax.program import bob_rows
-    from asp_jax.rollout import bob_episode
+    from asp_jax.rollout import bob_episode, bob_rows
 
     env, B = prog.env, prog.num_envs
 
@@ -43,7 +42,7 @@ def parts(prog):
         inits = prog._initial_states(k_init)
         random_goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, B))
         reset_keys = jax.random.split(k_reset, B)
-        goals, _, _ = prog.teacher.propose(prog, st, inits, random_goals, reset_keys, k_alice)
+        goals, _, _ = prog.teacher.propose(st.teacher, st.bob, st.buffer, inits, random_goals, reset_keys, k_alice)
         s = jax.vmap(lambda k, q, g: env.reset(k, init=q, goal=g))(reset_keys, inits, goals)
         act = lambda o, k: td3.act(prog.bob_spec, st.bob, o, k)
         traj, res, _ = jax.vmap(lambda s, g, k: bob_episode(env, act, s, g, prog.cfg.td3.max_steps, k))(
@@ -51,10 +50,10 @@ def parts(prog):
         return replay.add_trajectories(st.buffer, bob_rows(traj, res, goals), traj.mask)
 
     def updates(st, seed):
-        return prog.bob_updates(st.bob, st.buffer, None, st.key, st.env_steps, st.train_freq)[::2]
+        return prog.bob_updates(st.bob, st.buffer, st.teacher, st.key, st.env_steps, st.train_freq)[::2]
 
     def her(st, seed):
-        return prog.sample_minibatch(st.buffer, None, st.key)[0]
+        return prog.sample_minibatch(st.buffer, st.teacher, st.key)[0]
 
     def evaluate(st, seed):
         return prog.evaluate(st, seed, st.evaluations)

@@ -358,7 +358,7 @@ def time_program(cfg, chunks: int, part: Part | None = None, label: str = "") ->
     state, out = compiled(state, seeds)
     out = jax.device_get(out)
     first_s = time.perf_counter() - t1
-    eps, steps = float(np.sum(out["episodes"])), float(np.sum(out["env_steps"]) + np.sum(out["alice_env_steps"]))
+    eps, steps = float(np.sum(out["episodes"])), float(np.sum(out["env_steps"]) + np.sum(out["teacher_env_steps"]))
     times, d_eps, d_steps = [], 0.0, 0.0
     for _ in range(chunks):
         if part is not None and part.out_of_budget(1.3 * (times[-1] if times else first_s), f"{label} chunk"):
@@ -367,7 +367,7 @@ def time_program(cfg, chunks: int, part: Part | None = None, label: str = "") ->
         state, out = compiled(state, seeds)
         out = jax.device_get(out)
         times.append(time.perf_counter() - t1)
-        e2, s2 = float(np.sum(out["episodes"])), float(np.sum(out["env_steps"]) + np.sum(out["alice_env_steps"]))
+        e2, s2 = float(np.sum(out["episodes"])), float(np.sum(out["env_steps"]) + np.sum(out["teacher_env_steps"]))
         d_eps, d_steps, eps, steps = d_eps + e2 - eps, d_steps + s2 - steps, e2, s2
     r = {"seeds": cfg.train.seeds, "num_envs": cfg.train.num_envs, "eval_every": cfg.train.eval_every,
          "episodes_per_seed_full_run": cfg.train.episodes, "num_chunks_full_run": prog.num_chunks,

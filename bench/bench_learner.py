@@ -275,7 +275,7 @@ def profile_config(a, path: str, n_devices: int) -> dict:
     import jax.numpy as jnp
 
     from asp_jax import config as C
-    from asp_jax import program, train
+    from asp_jax import train
     from asp_jax.agents import ppo
 
     cfg = C.load(path, QUICK_PROFILE if a.quick else [])
@@ -288,7 +288,7 @@ def profile_config(a, path: str, n_devices: int) -> dict:
 
     def sampling(st, key):
         def body(i, acc):
-            rows, _ = prog.sample_minibatch(st.buffer, program.demo_of(st), jax.random.fold_in(key, i))
+            rows, _ = prog.sample_minibatch(st.buffer, st.teacher, jax.random.fold_in(key, i))
             return acc + jnp.sum(rows["reward"]) + jnp.sum(rows["obs"][:, 0])
         return jax.lax.fori_loop(0, n_per_seed, body, jnp.float32(0.0))
 
@@ -297,13 +297,14 @@ def profile_config(a, path: str, n_devices: int) -> dict:
     t_eval = piece_time(jax.vmap(lambda st, s: prog.evaluate(st, s, st.evaluations)), (state, seeds), mesh,
                         a.repeats, emitters)
     t_ppo = 0.0
-    if prog.alice_spec is not None:
+    alice_spec = getattr(prog.teacher, "alice_spec", None)  # ASP's
+    if alice_spec is not None:
         B, T = prog.num_envs, cfg.ppo.max_steps
-        od, ad = prog.alice_spec.obs_dim, prog.alice_spec.action_dim
+        od, ad = alice_spec.obs_dim, alice_spec.action_dim
 
         def ppo_chunk(st, key):
             """Alice's updates of one chunk (one per iteration) on a batch of an iteration's shape."""
-            alice = jax.tree.map(lambda x: x[0], st.alice)
+            alice = jax.tree.map(lambda x: x[0], st.teacher.alices)
             z = jnp.zeros((B, T), jnp.float32)
             batch = ppo.Rollout(obs=jax.random.normal(key, (B, T, od)), action=jnp.zeros((B, T, ad)),
                                 log_prob=z, value=z, reward=z.at[:, -1].set(1.0),
@@ -311,7 +312,7 @@ def profile_config(a, path: str, n_devices: int) -> dict:
                                 mask=jnp.ones((B, T), bool), bootstrap_value=z)
             return jax.lax.fori_loop(
                 0, prog.iterations_per_chunk,
-                lambda i, al: ppo.update(prog.alice_spec, al, batch, jax.random.fold_in(key, i))[0], alice)
+                lambda i, al: ppo.update(alice_spec, al, batch, jax.random.fold_in(key, i))[0], alice)
 
         t_ppo = piece_time(jax.vmap(ppo_chunk), (state, keys), mesh, a.repeats, emitters)
     t_full, t_no = full["median_s"], no_upd["median_s"]

@@ -36,13 +36,13 @@ def measure(cfg, repeats: int, devices: int) -> dict:
     compiled, compile_s = train.compile_chunk(prog, state, seeds, mesh)
     state, out = compiled(state, seeds)
     jax.block_until_ready(out)
-    steps0 = float(np.sum(out["env_steps"]) + np.sum(out["alice_env_steps"]))
+    steps0 = float(np.sum(out["env_steps"]) + np.sum(out["teacher_env_steps"]))
     t0 = time.perf_counter()
     for _ in range(repeats):
         state, out = compiled(state, seeds)
     jax.block_until_ready(out)
     dt = (time.perf_counter() - t0) / repeats
-    steps = (float(np.sum(out["env_steps"]) + np.sum(out["alice_env_steps"])) - steps0) / repeats
+    steps = (float(np.sum(out["env_steps"]) + np.sum(out["teacher_env_steps"])) - steps0) / repeats
     episodes = cfg.train.num_envs * cfg.train.seeds
     return {"B": cfg.train.num_envs, "seeds": cfg.train.seeds, "devices": mesh.size, "compile_s": round(compile_s, 1),
             "chunk_s": round(dt, 3), "episodes_per_s": round(episodes / dt, 1), "env_steps_per_s": round(steps / dt),

@@ -2,7 +2,7 @@
 
 Layout (the trainer's contract): ``config.yaml`` (resolved ``asp_jax.config.Config``), ``versions.json``,
 ``metrics.csv`` (one row per seed and evaluation, NaN where not applicable) in the columns the trainer
-writes (``asp_jax.rundir.METRIC_COLUMNS``), and ``curriculum/goals_<first episode, 9 digits>.npz`` per
+writes (``asp_jax.rundir.known_columns()``), and ``curriculum/goals_<first episode, 9 digits>.npz`` per
 compiled chunk with ``episode`` [E], ``goal`` [S, E, D], ``success`` [S, E], ``from_alice`` [S, E].
 """
 
@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from asp_jax import config
-from asp_jax.rundir import METRIC_COLUMNS
+from asp_jax.rundir import known_columns
 
 # the trainer's own column list, so the fixture cannot drift from what it writes
-COLUMNS = tuple(METRIC_COLUMNS)
+COLUMNS = tuple(known_columns())
 
 
 def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim: int = 2,

@@ -11,3 +11,19 @@ tests of test_train.py take 888 s instead of 1,061 s (same load, load average ~4
 """
 
 TEST_XLA_FLAGS = "--xla_backend_optimization_level=0"
+
+
+def cpu_model() -> str:
+    """The CPU's model name and a digest of its feature flags: XLA compiles for the host's features, so a
+    compiled program's float results are reproducible where both agree."""
+    import hashlib
+
+    try:
+        info = open("/proc/cpuinfo").read().splitlines()
+        model = next(ln.split(":", 1)[1].strip() for ln in info if ln.startswith("model name"))
+        flags = next(ln.split(":", 1)[1].split() for ln in info if ln.startswith("flags"))
+        return f"{model} [flags {hashlib.sha1(' '.join(sorted(flags)).encode()).hexdigest()[:12]}]"
+    except (OSError, StopIteration):
+        import platform
+
+        return platform.processor()

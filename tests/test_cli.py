@@ -209,6 +209,13 @@ def test_impossible_buffer_is_one_line_and_leaves_no_run_directory(tmp_path, cap
     assert not out.exists()
 
 
+def test_an_out_directory_that_cannot_be_made_is_one_line(tmp_path, capsys):
+    config = tmp_path / "tiny.yaml"
+    config.write_text(TINY)
+    code = cli.main(["train", str(config), "--out", "/proc/nope/run", "--tensorboard", "--no-progress"])
+    assert "/proc/nope/run: cannot create the run directory" in _one_line_error(code, capsys)
+
+
 def test_single_task_configs_are_refused_in_one_line(tmp_path, capsys):
     """Pendulum (curriculum none) is learner validation in bench/: ``train`` refuses it before making a run
     directory, and a single-task run directory of an older version is refused by every reader."""

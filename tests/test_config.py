@@ -64,6 +64,13 @@ def test_overrides(tmp_path):
         ("curriculum: {name: asp, alices: svpg, num_alices: 3}\n", [], r"alices = 'svpg' needs .* dividing train"),
         ("curriculum: {name: asp, alices: svpg, num_alices: 2, alice_updates: episode}\n", [], r"svpg' needs"),
         ("td3: {bc_coef: 0.5}\n", [], r"td3\.bc_coef = 0\.5: the imitation loss needs curriculum\.demo_buffer"),
+        # a repeated key is refused (PyYAML would keep the last), at any depth
+        ("td3: {actor_lr: 0.1}\ntd3: {critic_lr: 0.1}\n", [],
+         r"not valid YAML \(line 2.*duplicate key 'td3' \(first at line 1\)"),
+        ("td3:\n  hidden: 8\n  hidden: 16\n", [], r"duplicate key 'hidden'"),
+        # a name names the run's folder: it may not climb out of runs/
+        ("name: ../../../escape\n", [], r"name = '\.\./\.\./\.\./escape': must be a plain name"),
+        ("", ["name=a/b"], r"name = 'a/b': must be a plain name"),
     ],
 )
 def test_validation_errors(tmp_path, text, overrides, expect):

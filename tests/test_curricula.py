@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from asp_jax import envs, replay
-from asp_jax.curricula import asp, her
-from asp_jax.program import bob_example
+from asp_jax import hindsight as her
+from asp_jax.curricula import asp
+from asp_jax.rollout import bob_example
 
 
 def test_alice_rewards_by_hand():
@@ -239,7 +240,7 @@ def test_mega_proposes_the_rarest_achieved_goal_and_random_goals_before_any_data
     from asp_jax.curricula import mega
 
     cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1, mega_target_only=False)
-    prog = SimpleNamespace(cfg=SimpleNamespace(curriculum=cur), num_envs=3)
+    teacher = mega.MEGA(SimpleNamespace(curriculum=cur, train=SimpleNamespace(num_envs=3)), None, None)
     example = {"achieved_next": jnp.zeros(1)}
     empty = replay.init(16, example, check=False)
     # nine achieved goals near 0, one alone at 1: every slot proposes the lone one
@@ -248,7 +249,7 @@ def test_mega_proposes_the_rarest_achieved_goal_and_random_goals_before_any_data
     full = replay.add(empty, rows, jnp.ones(10, bool))
     fallback = jnp.asarray([[0.5], [0.6], [0.7]])
     for buf, want in ((full, [[1.0]] * 3), (empty, fallback)):
-        goals, mine, _ = mega.propose(prog, SimpleNamespace(buffer=buf), None, fallback, None, jax.random.PRNGKey(0))
+        goals, mine, _ = teacher.propose(None, None, buf, None, fallback, None, jax.random.PRNGKey(0))
         np.testing.assert_allclose(np.asarray(goals), want)
         assert np.asarray(mine).all()
 
@@ -270,9 +271,10 @@ def test_mega_target_only_skips_rare_goals_outside_the_target_cells():
                              (True, near0 + mid + [[1.0]], [[0.4]] * 3),  # the rarest in a target cell
                              (True, [[0.7], [1.0]], fallback)):  # none in a target cell: the random goals
         cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1, mega_target_only=only)
-        prog = SimpleNamespace(cfg=SimpleNamespace(curriculum=cur), num_envs=3, goal_grid=grid)
+        teacher = mega.MEGA(SimpleNamespace(curriculum=cur, train=SimpleNamespace(num_envs=3)), None, None)
+        teacher.goal_grid = grid  # (a cached property: set it, as a test grid)
         buf = replay.add(empty, {"achieved_next": jnp.asarray(rows)}, jnp.ones(len(rows), bool))
-        goals, _, _ = mega.propose(prog, SimpleNamespace(buffer=buf), None, fallback, None, jax.random.PRNGKey(0))
+        goals, _, _ = teacher.propose(None, None, buf, None, fallback, None, jax.random.PRNGKey(0))
         np.testing.assert_allclose(np.asarray(goals), want, atol=0.011, err_msg=str(only))
 
 

@@ -3,6 +3,8 @@ resume continues exactly, mismatched checkpoints are refused."""
 
 import csv
 import dataclasses
+import json
+from pathlib import Path
 
 import jax
 import jax.numpy as jnp
@@ -11,8 +13,10 @@ import pytest
 
 from asp_jax import config as C
 from asp_jax import train
-from asp_jax.program import DemoSeedState, Program, SeedState
+from asp_jax.curricula.asp import ASPState
+from asp_jax.program import Program, SeedState
 from tests._tiny import TINY
+from tests._xla import cpu_model
 
 
 def tiny(**overrides) -> C.Config:
@@ -59,11 +63,38 @@ VARIANTS = {
 }
 
 
+REFERENCE = Path(__file__).parent / "data" / "teacher_metrics.json"
+# variants not compared (issue 38): the demonstration rows' random keys moved with their state (drawn from one
+# key of the minibatch's, split in two, where the program drew them from two of its own); the faithful
+# variant's metrics moved by float rounding: Alice's PPO loss differs in the 4th digit on both seeds' first
+# chunk while seed 1's Bob is bit-equal (the same old code compiled at XLA's level 1 instead of 0 differs as
+# much), and on seed 0 that rounding reaches Bob's sparse rewards (critic loss 1.05 against 1.00)
+NOT_COMPARED = {"asp_per_recent_demo_qfilter": "random keys moved", "asp_faithful_window_bc_randgoal": "rounding"}
+
+
+def assert_like_reference(name: str, rows: list[dict]) -> None:
+    """The variant's metrics equal those committed before teachers became plug-ins (issue 38; written by
+    bench/teacher_metrics.py), to rtol 1e-5, where the CPU model is the reference's (float results of
+    other CPUs differ in the last bits, and 16 episodes of training amplify them)."""
+    ref = json.loads(REFERENCE.read_text())
+    if ref["cpu"] != cpu_model() or name in NOT_COMPARED:
+        return
+    want = ref["variants"][name]
+    assert len(rows) == len(want)
+    for got, exp in zip(rows, want, strict=True):
+        for k, v in exp.items():
+            if k not in got:  # ASP's columns were in every run's file: NaN, and 0 Alice steps, without Alice
+                assert v in ("nan", "0"), f"{name}: column {k} = {v} missing"
+                continue
+            np.testing.assert_allclose(float(got[k]), float(v), rtol=1e-5, atol=1e-7, err_msg=f"{name}: {k}")
+
+
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_every_curriculum_variant_runs(tmp_path, name):
     cfg = tiny(**VARIANTS[name])
     summary = train.run(cfg, tmp_path / name, progress=False, plots=False)
     rows = read_metrics(tmp_path / name)
+    assert_like_reference(name, rows)
     assert [(r["seed"], r["episode"]) for r in rows] == [("0", "8"), ("1", "8"), ("0", "16"), ("1", "16")]
     for r in rows:
         assert 0.0 <= float(r["eval_success"]) <= 1.0
@@ -109,7 +140,7 @@ def test_every_curriculum_variant_runs(tmp_path, name):
 def test_bob_minibatches_are_relabelled_exactly_with_her_or_hindsight(name, relabels):
     prog = Program.build(tiny(**VARIANTS[name]))
     state = jax.eval_shape(prog.init, np.int32(0))
-    batch, _ = jax.eval_shape(prog.sample_minibatch, state.buffer, None, jax.random.PRNGKey(0))
+    batch, _ = jax.eval_shape(prog.sample_minibatch, state.buffer, state.teacher, jax.random.PRNGKey(0))
     assert ("relabelled" in batch) == relabels
 
 
@@ -120,31 +151,32 @@ def test_demo_rows_come_last_once_alice_has_demonstrated_and_updates_write_prior
     write new priorities (every row starts at the largest, 1)."""
     prog = Program.build(tiny(**VARIANTS["asp_per_recent_demo_qfilter"]))
     st = jax.jit(prog.init)(np.int32(0))
-    rows, idx = jax.jit(prog.sample_minibatch)(st.buffer, st.demo, jax.random.PRNGKey(0))
+    rows, idx = jax.jit(prog.sample_minibatch)(st.buffer, st.teacher, jax.random.PRNGKey(0))
     assert rows["obs"].shape[0] == 16 and idx.shape == (12,) and not bool(jnp.any(rows["demo"]))
     step = jax.jit(prog.iteration)
     for _ in range(6):
         st, m = step(st)
-    assert int(st.demo.size) > 0 and int(st.buffer.size) > 0  # Bob's sparse-reward failures give demos
-    rows, idx = jax.jit(prog.sample_minibatch)(st.buffer, st.demo, jax.random.PRNGKey(1))
+    assert int(st.teacher.demo.size) > 0 and int(st.buffer.size) > 0  # Bob's sparse-reward failures give demos
+    rows, idx = jax.jit(prog.sample_minibatch)(st.buffer, st.teacher, jax.random.PRNGKey(1))
     np.testing.assert_array_equal(rows["demo"], np.arange(16) >= 12)
     np.testing.assert_array_equal(rows["weight"][12:], 1.0)
     assert float(jnp.max(rows["weight"])) == pytest.approx(1.0)
-    demo_obs = np.asarray(st.demo.data["obs"][: int(st.demo.size)])
+    demo_obs = np.asarray(st.teacher.demo.data["obs"][: int(st.teacher.demo.size)])
     assert all(any(np.array_equal(o, d) for d in demo_obs) for o in np.asarray(rows["obs"][12:]))
     leaves = np.asarray(st.buffer.priority.nodes[2**st.buffer.priority.tree_depth - 1:])[: int(st.buffer.size)]
     assert int(m["td3_updates"]) > 0 and np.any(leaves != leaves.max())  # updates wrote TD-error priorities
     assert np.isfinite(float(m["td3_bc_loss"])) and 0.0 <= float(m["td3_q_filter_kept"]) <= 1.0
 
 
-def test_seed_state_keeps_the_fields_earlier_checkpoints_hold():
-    """The demonstration buffer lives in a subclass, so every other run's state restores older checkpoints."""
+def test_the_program_holds_bob_his_replay_and_an_opaque_teacher_state():
+    """SeedState names no teacher; ASP's Alices, windows, counters and demonstrations are ASPState's."""
     assert [f.name for f in dataclasses.fields(SeedState)] == [
-        "key", "bob", "alice", "buffer", "window", "iteration", "env_steps", "alice_env_steps", "evaluations",
-        "train_freq"]
-    assert type(jax.eval_shape(Program.build(tiny()).init, np.int32(0))) is SeedState
+        "key", "bob", "buffer", "teacher", "iteration", "env_steps", "evaluations", "train_freq"]
+    assert jax.eval_shape(Program.build(tiny()).init, np.int32(0)).teacher is None
     state = jax.eval_shape(Program.build(tiny(**VARIANTS["asp_per_recent_demo_qfilter"])).init, np.int32(0))
-    assert isinstance(state, DemoSeedState)
+    assert isinstance(state.teacher, ASPState) and state.teacher.demo is not None
+    state = jax.eval_shape(Program.build(tiny(**VARIANTS["asp_svpg_2alices"])).init, np.int32(0))
+    assert state.teacher.demo is None and state.teacher.window.shape == (4,)
 
 
 def _chunk_once(cfg, seeds):
@@ -166,7 +198,7 @@ def test_vmapped_seed_equals_single_run():
                                atol=1e-6)
     for a, b in zip(jax.tree.leaves(pick(both.bob, 1)), jax.tree.leaves(pick(one.bob, 0))):
         np.testing.assert_allclose(a, b, rtol=2e-4, atol=2e-5)
-    for a, b in zip(jax.tree.leaves(pick(both.alice, 1)), jax.tree.leaves(pick(one.alice, 0))):
+    for a, b in zip(jax.tree.leaves(pick(both.teacher, 1)), jax.tree.leaves(pick(one.teacher, 0))):
         np.testing.assert_allclose(a, b, rtol=2e-4, atol=2e-5)
     # and the seeds differ from each other
     assert not np.allclose(pick(out_both["iter"]["goal"], 0), pick(out_both["iter"]["goal"], 1))
@@ -280,6 +312,14 @@ def test_existing_run_dir_is_not_overwritten(tmp_path):
     train.run(cfg, tmp_path / "r", progress=False, plots=False)
     with pytest.raises(train.RunError, match="already holds a run"):
         train.run(cfg, tmp_path / "r", progress=False, plots=False)
+    # a checkpoint whose meta has no state layout is one of an asp_jax before issue 38 (ASP's state in the
+    # program's fields): resuming it is refused in one line, not an orbax traceback
+    from asp_jax import checkpoint
+
+    _, state, chunk = train.restore(tmp_path / "r")
+    checkpoint.save(tmp_path / "r", chunk + 1, state, {"chunk": chunk, "config": C.to_dict(cfg), "wall_time": 1.0})
+    with pytest.raises(train.RunError, match=r"checkpoint 2 holds the training state in layout 1 .* layout 2"):
+        train.resume(tmp_path / "r", progress=False, plots=False, episodes=16)
 
 
 def test_seed_ids_train_a_subset_equal_to_the_seeds_trained_together_and_plots_combine_them(tmp_path):

@@ -238,7 +238,8 @@ def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, 
     return new, {"actor_loss": a_loss} | aux
 
 
-def _actor_metrics(batch: Any) -> tuple[str, ...]:
+def actor_metric_names(batch: Any) -> tuple[str, ...]:
+    """The actor step's metrics for ``batch``: its loss, and the imitation loss's where it has ``demo`` rows."""
     return ("actor_loss",) + (() if as_transition(batch).demo is None else ("bc_loss", "q_filter_kept"))
 
 
@@ -252,7 +253,7 @@ def update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[
     if spec.policy_delay == 1:
         state, m_a = actor_update(spec, state, batch)
     else:
-        skipped = {k: jnp.float32(0.0) for k in _actor_metrics(batch)}
+        skipped = {k: jnp.float32(0.0) for k in actor_metric_names(batch)}
         state, m_a = jax.lax.cond(updated, lambda s: actor_update(spec, s, batch), lambda s: (s, skipped), state)
     return state, m | m_a | {"actor_updated": updated.astype(jnp.float32)}
 

@@ -22,8 +22,8 @@ target-space goal every ``random_goal_every``-th episode (§7.3.4; that slot's t
 Alice's update and of BC); ``learn`` is Algorithm 1's end: Alice's reward (§6.3), her PPO update on
 ``(0, ..., 0, r_A)``, dynamic windowing (eq. 6.2) and behavioural cloning (§6.4.2): the relabelled
 trajectories go into Bob's replay, or with ``curriculum.demo_buffer`` into his demonstration buffer
-(``program.DemoSeedState.demo``; the thesis's proposal of §7.4), of which the program mixes ``demo_batch`` rows into
-each of Bob's minibatches for the imitation loss of ``td3``.
+(``ASPState.demo``; the thesis's proposal of §7.4), of which ``extra`` adds ``demo_batch`` rows to each of
+Bob's minibatches for the imitation loss of ``td3``.
 
 Vectorised vs thesis-faithful (issue 18; ``curriculum.alice_updates``, ``window_per``, ``stop_step``): by
 default Alice takes one PPO update per iteration on its B episodes, each slot keeps its own window moved
@@ -32,11 +32,19 @@ episode, B in slot order (``update_per_episode``; the episodes themselves are st
 by the policy at the iteration's start); one window per seed moved by every episode's outcome in slot
 order (``update_seed_window``); STOP not recorded, her reward on her last move (Algorithm 2). Bob's
 minibatches are those of random goals (HER-relabelled with ``curriculum.hindsight``).
+
+Counting: episode e of a seed is counted from 1, and ``e mod random_goal_every == 0`` gets the random
+goal; windows start at Alice's time limit ``ppo.max_steps``; Alice's update runs ``ppo.epochs`` epochs
+of ``ppo.num_minibatches`` minibatches over the iteration's B trajectories (SPEC §4).
+
+The teacher's state (``ASPState``): the Alices' PPO states, the windows, her env steps and the
+demonstration buffer; the program never reads it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -44,8 +52,8 @@ from flax import struct
 
 from asp_jax import replay
 from asp_jax.agents import ppo
-from asp_jax.curricula.random_goals import minibatch  # noqa: F401  (Bob samples as under random goals)
-from asp_jax.rollout import select
+from asp_jax.curricula.base import Teacher
+from asp_jax.rollout import bob_example, select
 
 
 @struct.dataclass
@@ -190,10 +198,13 @@ def relabel_for_bc(env, traj: AliceTrajectory, goal: jax.Array) -> dict:
 # -- the teacher -------------------------------------------------------------------------------------
 
 
-def init(prog, key: jax.Array):
-    """``curriculum.num_alices`` PPO states, stacked on a leading axis."""
-    keys = jax.random.split(key, prog.cfg.curriculum.num_alices)
-    return jax.vmap(lambda k: ppo.init(prog.alice_spec, k))(keys)
+@struct.dataclass
+class ASPState:
+    alices: Any  # ppo.PPOState with a leading [num_alices] axis
+    window: jax.Array  # [B] int32, Alice's time limit per slot (dynamic windowing)
+    env_steps: jax.Array  # int32, Alice's env steps so far
+    iteration: jax.Array  # int32, iterations learnt from (whose turn it is, which episodes get random goals)
+    demo: Any = None  # replay.ReplayState of Alice's relabelled trajectories (curriculum.demo_buffer), else None
 
 
 def stop_rule(cur) -> dict:
@@ -208,79 +219,146 @@ def slot_owners(B: int, num_alices: int) -> jax.Array:
     return jnp.arange(B) // (B // num_alices)
 
 
-def propose(prog, st, inits, random_goals, reset_keys, key):
-    """Algorithm 2 in every slot from the slot's s0; returns Alice's goals (random ones where due)."""
-    cfg, env, B = prog.cfg, prog.env, prog.num_envs
-    cur = cfg.curriculum
-    s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
-    window = st.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
-    play = lambda act, s, w, k: alice_episode(env, act, s, cfg.ppo.max_steps, w, key=k, **stop_rule(cur))
-    keys = jax.random.split(key, B)
-    if cur.alices == "svpg":  # every Alice plays her slots
-        alice_id = alice = None
-        per_slot = jax.tree.map(lambda x: x[slot_owners(B, cur.num_alices)], st.alice)
-        traj_a, t_a, g_alice = jax.vmap(
-            lambda a, s, w, k: play(lambda o, kk: ppo.act(prog.alice_spec, a, o, kk), s, w, k)
-        )(per_slot, s0, window, keys)
-    else:  # Alice iteration mod num_alices plays every slot
-        alice_id = st.iteration % cur.num_alices
-        alice = jax.tree.map(lambda x: x[alice_id], st.alice)
-        act_a = lambda o, k: ppo.act(prog.alice_spec, alice, o, k)
-        traj_a, t_a, g_alice = jax.vmap(lambda s, w, k: play(act_a, s, w, k))(s0, window, keys)
-    episode = st.iteration * B + jnp.arange(B) + 1  # per seed, from 1
-    if cur.random_goal_every > 0:
-        from_alice = episode % cur.random_goal_every != 0
-    else:
-        from_alice = jnp.ones((B,), bool)
-    goals = jnp.where(from_alice[:, None], g_alice, random_goals)
-    return goals, from_alice, (alice_id, alice, traj_a, t_a, goals)
+class ASP(Teacher):
+    """Alice (PPO, ``alice_spec``: input s || s0, Bob's actions plus the STOP head where chosen)."""
 
+    name = "asp"
+    columns = ("alice_ep_len", "alice_reward", "alice_window", "ppo_loss", "ppo_value_loss", "ppo_entropy")
+    int_columns = ("alice_env_steps",)
 
-def learn(prog, st, record, from_alice, bob, buffer, key):
-    """Alice's reward and PPO update, the dynamic windows and behavioural cloning into Bob's ``buffer``."""
-    cfg, env = prog.cfg, prog.env
-    cur = cfg.curriculum
-    alice_id, alice, traj_a, t_a, goals = record
-    r_a = alice_reward(cur.alice_reward, t_a, bob.length, bob.success)
-    # Algorithm 2 stops before recording the STOP decision (stop_step: dropped): her reward on her last move
-    steps = traj_a.moved if cur.stop_step == "dropped" else traj_a.mask
-    mask_a = steps & from_alice[:, None]
-    rewards, terminal = last_step_rewards(mask_a, r_a)
-    batch = ppo.Rollout(
-        obs=traj_a.obs, action=traj_a.action, log_prob=traj_a.log_prob, value=traj_a.value,
-        reward=rewards, terminal=terminal, mask=mask_a, bootstrap_value=jnp.zeros(mask_a.shape, jnp.float32),
-    )
-    if cur.alices == "svpg":  # slots are contiguous per Alice: [B, T] -> [num_alices, B / num_alices, T]
-        split = jax.tree.map(lambda x: x.reshape(cur.num_alices, -1, *x.shape[1:]), batch)
-        alices, m_ppo = ppo.update_svpg(prog.alice_spec, st.alice, split, key, cur.svpg_temperature)
-    else:
-        if cur.alice_updates == "episode":
-            new_alice, m_ppo = update_per_episode(prog.alice_spec, alice, batch, from_alice, key)
+    def __init__(self, cfg, env, bob_spec):
+        super().__init__(cfg, env, bob_spec)
+        cur = cfg.curriculum
+        self.alice_spec = ppo.from_config(cfg.ppo, 2 * env.obs_dim, env.action_dim + (cur.stop == "head"))
+        self.extra_rows = cur.demo_batch if cur.demo_buffer else 0
+
+    def init(self, key: jax.Array) -> ASPState:
+        """``curriculum.num_alices`` PPO states, stacked on a leading axis; windows at Alice's time limit."""
+        cur = self.cfg.curriculum
+        alices = jax.vmap(lambda k: ppo.init(self.alice_spec, k))(jax.random.split(key, cur.num_alices))
+        demo = replay.init(cur.demo_buffer_size, bob_example(self.env), check=False) if cur.demo_buffer else None
+        return ASPState(alices=alices, window=jnp.full((self.num_envs,), self.cfg.ppo.max_steps, jnp.int32),
+                        env_steps=jnp.zeros((), jnp.int32), iteration=jnp.zeros((), jnp.int32), demo=demo)
+
+    def initial_states(self, key: jax.Array) -> jax.Array | None:
+        if self.cfg.curriculum.random_init:  # ASP episodes from random initial states
+            return jax.vmap(self.env.sample_init)(jax.random.split(key, self.num_envs))
+        return None
+
+    def propose(self, state, bob, buffer, inits, random_goals, reset_keys, key):
+        """Algorithm 2 in every slot from the slot's s0; returns Alice's goals (random ones where due)."""
+        cfg, env, B = self.cfg, self.env, self.num_envs
+        cur = cfg.curriculum
+        s0 = jax.vmap(lambda k, q: env.reset(k, init=q, goal=jnp.zeros(env.goal_dim)))(reset_keys, inits)
+        window = state.window if cur.dynamic_window else jnp.full((B,), cfg.ppo.max_steps, jnp.int32)
+        play = lambda act, s, w, k: alice_episode(env, act, s, cfg.ppo.max_steps, w, key=k, **stop_rule(cur))
+        keys = jax.random.split(key, B)
+        iteration = state.iteration
+        if cur.alices == "svpg":  # every Alice plays her slots
+            alice_id = alice = None
+            per_slot = jax.tree.map(lambda x: x[slot_owners(B, cur.num_alices)], state.alices)
+            traj_a, t_a, g_alice = jax.vmap(
+                lambda a, s, w, k: play(lambda o, kk: ppo.act(self.alice_spec, a, o, kk), s, w, k)
+            )(per_slot, s0, window, keys)
+        else:  # Alice iteration mod num_alices plays every slot
+            alice_id = iteration % cur.num_alices
+            alice = jax.tree.map(lambda x: x[alice_id], state.alices)
+            act_a = lambda o, k: ppo.act(self.alice_spec, alice, o, k)
+            traj_a, t_a, g_alice = jax.vmap(lambda s, w, k: play(act_a, s, w, k))(s0, window, keys)
+        episode = iteration * B + jnp.arange(B) + 1  # per seed, from 1
+        if cur.random_goal_every > 0:
+            from_alice = episode % cur.random_goal_every != 0
         else:
-            new_alice, m_ppo = ppo.update(prog.alice_spec, alice, batch, key)
-        alices = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), st.alice, new_alice)
-    window = st.window
-    if cur.dynamic_window and cur.window_per == "seed":  # every slot shares the seed's window
-        w = update_seed_window(st.window[0], bob.success, from_alice, cfg.ppo.max_steps)
-        window = jnp.full_like(st.window, w)
-    elif cur.dynamic_window:
-        window = jnp.where(from_alice, update_window(st.window, bob.success, cfg.ppo.max_steps), st.window)
-    metrics = {}
-    if cur.behaviour_cloning or cur.demo_buffer:  # into Bob's replay (BC) or his demonstration buffer
-        bc = jax.vmap(lambda tr, g: relabel_for_bc(env, tr, g))(traj_a, goals)
-        bc_mask = bc.pop("mask") & (from_alice & ~bob.success)[:, None]
-        if cur.demo_buffer:
-            st = st.replace(demo=replay.add_trajectories(st.demo, bc, bc_mask))
+            from_alice = jnp.ones((B,), bool)
+        goals = jnp.where(from_alice[:, None], g_alice, random_goals)
+        return goals, from_alice, (alice_id, alice, traj_a, t_a, goals)
+
+    def learn(self, state, record, from_alice, bob, buffer, key):
+        """Alice's reward and PPO update, the dynamic windows and behavioural cloning into Bob's ``buffer``."""
+        cfg, env = self.cfg, self.env
+        cur = cfg.curriculum
+        alice_id, alice, traj_a, t_a, goals = record
+        r_a = alice_reward(cur.alice_reward, t_a, bob.length, bob.success)
+        # Algorithm 2 stops before recording the STOP decision (stop_step: dropped): her reward on her last move
+        steps = traj_a.moved if cur.stop_step == "dropped" else traj_a.mask
+        mask_a = steps & from_alice[:, None]
+        rewards, terminal = last_step_rewards(mask_a, r_a)
+        batch = ppo.Rollout(
+            obs=traj_a.obs, action=traj_a.action, log_prob=traj_a.log_prob, value=traj_a.value,
+            reward=rewards, terminal=terminal, mask=mask_a, bootstrap_value=jnp.zeros(mask_a.shape, jnp.float32),
+        )
+        if cur.alices == "svpg":  # slots are contiguous per Alice: [B, T] -> [num_alices, B / num_alices, T]
+            split = jax.tree.map(lambda x: x.reshape(cur.num_alices, -1, *x.shape[1:]), batch)
+            alices, m_ppo = ppo.update_svpg(self.alice_spec, state.alices, split, key, cur.svpg_temperature)
         else:
-            buffer = replay.add_trajectories(buffer, bc, bc_mask)
-        metrics["bc_transitions"] = jnp.sum(bc_mask)
-    alice_steps = jnp.sum(jnp.where(from_alice, t_a, 0))
-    n_alice = jnp.maximum(jnp.sum(from_alice), 1)
-    metrics |= {
-        "alice_ep_len": alice_steps / n_alice,
-        "alice_reward": jnp.sum(jnp.where(from_alice, r_a, 0.0)) / n_alice,
-        "alice_window": jnp.mean(window.astype(jnp.float32)),
-        "ppo_loss": m_ppo["pg_loss"], "ppo_value_loss": m_ppo["v_loss"], "ppo_entropy": m_ppo["entropy"],
-    }
-    st = st.replace(alice=alices, window=window, alice_env_steps=st.alice_env_steps + alice_steps)
-    return st, buffer, metrics
+            if cur.alice_updates == "episode":
+                new_alice, m_ppo = update_per_episode(self.alice_spec, alice, batch, from_alice, key)
+            else:
+                new_alice, m_ppo = ppo.update(self.alice_spec, alice, batch, key)
+            alices = jax.tree.map(lambda all_, one: all_.at[alice_id].set(one), state.alices, new_alice)
+        window = state.window
+        if cur.dynamic_window and cur.window_per == "seed":  # every slot shares the seed's window
+            w = update_seed_window(state.window[0], bob.success, from_alice, cfg.ppo.max_steps)
+            window = jnp.full_like(state.window, w)
+        elif cur.dynamic_window:
+            window = jnp.where(from_alice, update_window(state.window, bob.success, cfg.ppo.max_steps), state.window)
+        metrics, demo = {}, state.demo
+        if cur.behaviour_cloning or cur.demo_buffer:  # into Bob's replay (BC) or his demonstration buffer
+            bc = jax.vmap(lambda tr, g: relabel_for_bc(env, tr, g))(traj_a, goals)
+            bc_mask = bc.pop("mask") & (from_alice & ~bob.success)[:, None]
+            if cur.demo_buffer:
+                demo = replay.add_trajectories(demo, bc, bc_mask)
+            else:
+                buffer = replay.add_trajectories(buffer, bc, bc_mask)
+            metrics["bc_transitions"] = jnp.sum(bc_mask)
+        alice_steps = jnp.sum(jnp.where(from_alice, t_a, 0))
+        n_alice = jnp.maximum(jnp.sum(from_alice), 1)
+        metrics |= {
+            "alice_ep_len": alice_steps / n_alice,
+            "alice_reward": jnp.sum(jnp.where(from_alice, r_a, 0.0)) / n_alice,
+            "alice_window": jnp.mean(window.astype(jnp.float32)),
+            "ppo_loss": m_ppo["pg_loss"], "ppo_value_loss": m_ppo["v_loss"], "ppo_entropy": m_ppo["entropy"],
+        }
+        state = state.replace(alices=alices, window=window, env_steps=state.env_steps + alice_steps,
+                              iteration=state.iteration + 1, demo=demo)
+        return state, buffer, metrics
+
+    def extra(self, state, buffer, key: jax.Array) -> dict | None:
+        """``demo_batch`` rows of the demonstration buffer, flagged ``demo`` (rows of Bob's replay, unflagged,
+        while it is empty)."""
+        if not self.cfg.curriculum.demo_buffer:
+            return None
+        m = self.extra_rows
+        k_demo, k_fill = jax.random.split(key)
+        has = state.demo.size > 0
+        rows = jax.tree.map(lambda a, b: jnp.where(has, a, b), replay.sample(state.demo, k_demo, m),
+                            replay.sample(buffer, k_fill, m))
+        return rows | {"demo": jnp.broadcast_to(has, (m,))}
+
+    # -- the host's hooks -----------------------------------------------------------------------------
+    def counters(self, state) -> dict:
+        return {"alice_env_steps": state.env_steps}
+
+    def env_steps(self, state) -> jax.Array:
+        return state.env_steps
+
+    def side_buffer_bytes(self) -> int:
+        cur = self.cfg.curriculum
+        return replay.memory_bytes(cur.demo_buffer_size, bob_example(self.env)) if cur.demo_buffer else 0
+
+    def with_hyper(self, state, values: dict):
+        """A sweep's per-seed ``ppo.ent_coef`` [S] into every Alice ([S, num_alices])."""
+        if "ppo.ent_coef" not in values:
+            return state
+        hyper = state.alices.hyper
+        ent = jnp.broadcast_to(values["ppo.ent_coef"][:, None], hyper.ent_coef.shape)
+        return state.replace(alices=state.alices.replace(hyper=hyper.replace(ent_coef=ent)))
+
+    def show(self, state, home: jax.Array, key: jax.Array):
+        """Alice 0 (stochastic, as in training) proposing from ``home`` with her full time limit."""
+        env, T = self.env, self.cfg.ppo.max_steps
+        alice = jax.tree.map(lambda x: x[0], state.alices)
+        s0 = env.reset(key, init=home, goal=jnp.zeros(env.goal_dim))
+        act = lambda o, k: ppo.act(self.alice_spec, alice, o, k)
+        traj, _, goal = alice_episode(env, act, s0, T, jnp.int32(T), key=key, **stop_rule(self.cfg.curriculum))
+        return goal, traj.env_next_obs, traj.moved

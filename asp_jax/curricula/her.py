@@ -1,77 +1,17 @@
-"""Hindsight experience replay (Andrychowicz et al. 2017; thesis §7.3.3, Table 7.2).
-
-Relabelling happens at sample time inside the compiled program, as Stable-Baselines3 does: of a
-minibatch of ``n`` stored transitions, a fraction ``k / (k + 1)`` gets its goal replaced by an achieved
-goal of the same episode, and reward and termination are recomputed with the env's
-``compute_reward`` / ``is_success``.
-
-Strategies: ``future`` (a uniformly chosen step at or after the transition, as SB3), ``final`` (the
-episode's last step), ``episode`` (any step of the episode).
-
-Episode bookkeeping: Bob's replay stores each episode's valid steps contiguously and in order (see
-``asp_jax.replay``), with ``ep_t`` (step index within the episode) and ``ep_len``. Step ``j`` of the
-episode that holds row ``p`` is then row ``p - ep_t + j (mod capacity)``. A row still in the buffer has
-every later row of its episode in the buffer too (rows are overwritten oldest first), so ``future`` and
-``final`` never read an overwritten row; ``episode`` may, for the oldest episode only.
-
-As a teacher (``asp_jax.curricula``), HER is random goals (``random_goals.init/propose/learn``) with
-``minibatch`` relabelling Bob's minibatches; ``curriculum.hindsight`` uses the same ``minibatch`` under
-the other teachers.
-"""
+"""Hindsight experience replay as a teacher (Andrychowicz et al. 2017; thesis §7.3.3, Table 7.2): random
+goals, with every one of Bob's minibatches relabelled by ``asp_jax.hindsight`` (``curriculum.her_k``,
+``her_strategy``, ``her_terminal``)."""
 
 from __future__ import annotations
 
 import jax
-import jax.numpy as jnp
 
-from asp_jax import replay
-
-
-def relabel_offsets(key: jax.Array, ep_t: jax.Array, ep_len: jax.Array, strategy: str) -> jax.Array:
-    """Row offsets (relative to each sampled row) of the step whose achieved goal becomes the new goal."""
-    u = jax.random.uniform(key, ep_t.shape)
-    if strategy == "future":
-        span = ep_len - ep_t  # steps t .. len-1
-        return jnp.minimum((u * span).astype(jnp.int32), span - 1)
-    if strategy == "final":
-        return ep_len - 1 - ep_t
-    if strategy == "episode":
-        return jnp.minimum((u * ep_len).astype(jnp.int32), ep_len - 1) - ep_t
-    raise ValueError(f"unknown HER strategy {strategy!r}")
+from asp_jax import hindsight
+from asp_jax.curricula.base import Teacher
 
 
-def sample(env, buffer, key: jax.Array, n: int, k: int, strategy: str = "future",
-           terminal: str = "success") -> dict:
-    """A minibatch of ``n`` uniformly drawn Bob transitions with HER relabelling (``relabelled``)."""
-    k_idx, k_relabel = jax.random.split(key)
-    return relabelled(env, buffer, replay.sample_indices(buffer, k_idx, n), k_relabel, k, strategy, terminal)
+class HER(Teacher):
+    name = "her"
 
-
-def relabelled(env, buffer, idx: jax.Array, key: jax.Array, k: int, strategy: str = "future",
-               terminal: str = "success") -> dict:
-    """Rows ``idx`` of Bob's replay, a share ``k / (k + 1)`` relabelled; the dict layout of Bob's replay.
-    ``terminal``: ``success`` ends a relabelled transition where it reaches its new goal; ``stored`` keeps
-    the stored termination (SB3's ``HerReplayBuffer`` recomputes the reward only)."""
-    k_relabel, k_off = jax.random.split(key)
-    tr = replay.gather(buffer, idx)
-    future = (idx + relabel_offsets(k_off, tr["ep_t"], tr["ep_len"], strategy)) % buffer.capacity
-    new_goal = replay.gather(buffer, future)["achieved_next"]
-    relabel = jax.random.uniform(k_relabel, idx.shape) < k / (k + 1.0)
-    goal = jnp.where(relabel[:, None], new_goal, tr["goal"])
-    return relabel_batch(env, tr, goal, terminal) | {"relabelled": relabel}
-
-
-def relabel_batch(env, tr: dict, goal: jax.Array, terminal: str = "success") -> dict:
-    """``tr`` with ``goal`` and the env's reward for it; termination recomputed (``success``) or as stored."""
-    if terminal not in ("success", "stored"):
-        raise ValueError(f"unknown HER terminal handling {terminal!r}")
-    done = env.is_success(tr["achieved_next"], goal) if terminal == "success" else tr["terminal"]
-    return tr | {"goal": goal, "reward": env.compute_reward(tr["achieved_next"], goal), "terminal": done}
-
-
-def minibatch(prog, buffer, idx: jax.Array, key: jax.Array) -> dict:
-    """Rows ``idx`` of Bob's replay for one update, relabelled with ``curriculum.her_k`` and ``her_strategy``."""
-    cur = prog.cfg.curriculum
-    if cur.her_k > 0:
-        return relabelled(prog.env, buffer, idx, key, cur.her_k, cur.her_strategy, cur.her_terminal)
-    return replay.gather(buffer, idx)
+    def minibatch(self, state, buffer, idx: jax.Array, key: jax.Array) -> dict:
+        return hindsight.minibatch(self.cfg.curriculum, self.env, buffer, idx, key)

@@ -19,13 +19,13 @@ Its goals count as the teacher's (``from_alice``). Bob's minibatches are as unde
 
 from __future__ import annotations
 
+import functools
+
 import jax
 import jax.numpy as jnp
 
 from asp_jax import diversity, replay
-from asp_jax.curricula import random_goals
-
-init, learn, minibatch = random_goals.init, random_goals.learn, random_goals.minibatch
+from asp_jax.curricula.base import Teacher
 
 
 def log_density(points: jax.Array, sample: jax.Array, bandwidth: float) -> jax.Array:
@@ -34,22 +34,28 @@ def log_density(points: jax.Array, sample: jax.Array, bandwidth: float) -> jax.A
     return jax.scipy.special.logsumexp(-0.5 * d2 / bandwidth**2, axis=1)
 
 
-def propose(prog, st, inits, random_goals, reset_keys, key):
-    cur, B = prog.cfg.curriculum, prog.num_envs
+class MEGA(Teacher):
+    name = "mega"
 
-    def one(k, fallback):
-        k_cand, k_kde = jax.random.split(k)
-        cand = replay.gather(st.buffer, replay.sample_indices(st.buffer, k_cand, cur.mega_candidates))
-        sample = replay.gather(st.buffer, replay.sample_indices(st.buffer, k_kde, cur.mega_kde_samples))
-        dens = log_density(cand["achieved_next"], sample["achieved_next"], cur.mega_bandwidth)
-        ok = jnp.ones(dens.shape, bool)
-        if cur.mega_target_only:
-            ok = diversity.target_cell_index(prog.goal_grid, cand["achieved_next"])[1]
-        pick = jnp.argmin(jnp.where(ok, dens, jnp.inf))
-        return jnp.where((st.buffer.size > 0) & ok[pick], cand["achieved_next"][pick], fallback)
+    @functools.cached_property
+    def goal_grid(self) -> diversity.GoalGrid:
+        """The diversity metrics' grid (``train.goal_grid_cells``), for ``mega_target_only``."""
+        with jax.ensure_compile_time_eval():
+            return diversity.goal_grid(self.env, self.cfg.train.goal_grid_cells)
 
-    goals = jax.vmap(one)(jax.random.split(key, B), random_goals)
-    return goals, jnp.ones((B,), bool), None
+    def propose(self, state, bob, buffer, inits, random_goals, reset_keys, key):
+        cur = self.cfg.curriculum
 
+        def one(k, fallback):
+            k_cand, k_kde = jax.random.split(k)
+            cand = replay.gather(buffer, replay.sample_indices(buffer, k_cand, cur.mega_candidates))
+            sample = replay.gather(buffer, replay.sample_indices(buffer, k_kde, cur.mega_kde_samples))
+            dens = log_density(cand["achieved_next"], sample["achieved_next"], cur.mega_bandwidth)
+            ok = jnp.ones(dens.shape, bool)
+            if cur.mega_target_only:
+                ok = diversity.target_cell_index(self.goal_grid, cand["achieved_next"])[1]
+            pick = jnp.argmin(jnp.where(ok, dens, jnp.inf))
+            return jnp.where((buffer.size > 0) & ok[pick], cand["achieved_next"][pick], fallback)
 
-__all__ = ["init", "learn", "log_density", "minibatch", "propose"]
+        goals = jax.vmap(one)(jax.random.split(key, self.num_envs), random_goals)
+        return goals, jnp.ones((self.num_envs,), bool), None

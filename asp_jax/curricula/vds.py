@@ -8,7 +8,7 @@ score (uniformly when every score is 0). The teacher has no learner: Bob's criti
 carry the signal, so the goals move to the frontier of what Bob can reach as the critics learn.
 
 Its goals count as the teacher's (``from_alice``), so ``alice_goal_success`` is Bob's success on them.
-Bob's minibatches are as under random goals (relabelled with ``curriculum.hindsight``).
+Bob's minibatches are as under random goals (``curricula.base``; relabelled with ``curriculum.hindsight``).
 """
 
 from __future__ import annotations
@@ -17,9 +17,7 @@ import jax
 import jax.numpy as jnp
 
 from asp_jax.agents import td3
-from asp_jax.curricula import random_goals
-
-init, learn, minibatch = random_goals.init, random_goals.learn, random_goals.minibatch
+from asp_jax.curricula.base import Teacher
 
 
 def disagreement(spec, bob, obs: jax.Array, goals: jax.Array) -> jax.Array:
@@ -36,17 +34,17 @@ def choose(key: jax.Array, score: jax.Array) -> jax.Array:
     return jax.random.choice(key, score.shape[0], p=p)
 
 
-def propose(prog, st, inits, random_goals, reset_keys, key):
-    env, B, n = prog.env, prog.num_envs, prog.cfg.curriculum.vds_candidates
-    s0 = jax.vmap(lambda k, q, g: env.reset(k, init=q, goal=g))(reset_keys, inits, random_goals)
+class VDS(Teacher):
+    name = "vds"
 
-    def one(obs, k):
-        k_cand, k_pick = jax.random.split(k)
-        cand = jax.vmap(env.sample_goal)(jax.random.split(k_cand, n))
-        return cand[choose(k_pick, disagreement(prog.bob_spec, st.bob, obs, cand))]
+    def propose(self, state, bob, buffer, inits, random_goals, reset_keys, key):
+        env, B, n = self.env, self.num_envs, self.cfg.curriculum.vds_candidates
+        s0 = jax.vmap(lambda k, q, g: env.reset(k, init=q, goal=g))(reset_keys, inits, random_goals)
 
-    goals = jax.vmap(one)(s0.obs, jax.random.split(key, B))
-    return goals, jnp.ones((B,), bool), None
+        def one(obs, k):
+            k_cand, k_pick = jax.random.split(k)
+            cand = jax.vmap(env.sample_goal)(jax.random.split(k_cand, n))
+            return cand[choose(k_pick, disagreement(self.bob_spec, bob, obs, cand))]
 
-
-__all__ = ["choose", "disagreement", "init", "learn", "minibatch", "propose"]
+        goals = jax.vmap(one)(s0.obs, jax.random.split(key, B))
+        return goals, jnp.ones((B,), bool), None

@@ -10,6 +10,7 @@ import inspect
 from collections.abc import Callable
 from typing import Any
 
+from asp_jax import config
 from asp_jax.envs.base import GoalEnv, State
 from asp_jax.envs.pendulum import Pendulum
 from asp_jax.envs.pointmass import PointMass
@@ -19,7 +20,10 @@ _REGISTRY: dict[str, Callable[..., Any]] = {"pointmass": PointMass, "pendulum": 
 
 
 def register(name: str, factory: Callable[..., Any]) -> None:
+    """Adds an env factory under ``name``; a config may then name it (``env.name``)."""
     _REGISTRY[name] = factory
+    if name not in config.ENV_NAMES:
+        config.ENV_NAMES.append(name)
 
 
 def names() -> list[str]:

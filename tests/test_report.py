@@ -1,0 +1,91 @@
+"""``asp-jax report``: RESULTS.md's tables generated from docs/results.yaml and the data (issue 41)."""
+
+from pathlib import Path
+
+import pytest
+
+from asp_jax import cli, report
+from asp_jax.errors import UserError
+from tests._rundir import write_run_dir
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def test_the_committed_results_match_their_data():
+    """``asp-jax report --check`` on the repository: every generated table of RESULTS.md equals what
+    docs/data give, every required row is there or dropped with a reason, every row has its seeds."""
+    assert report.run(REPO / "docs" / "results.yaml", REPO / "docs" / "RESULTS.md", check=True, root=REPO) == []
+
+
+REGISTRY = """
+required: [figA, figB]
+dropped: {}
+tables:
+  main:
+    rows: [a, b]
+    compare: [[b, a]]
+experiments:
+  a: {figure: "Fig. A", label: "slow", config: c.yaml, data: [data/slow], episode: 400, seeds: 5,
+      covers: [figA], thesis: {reading: "~0.2", value: 0.2}}
+  b: {figure: "Fig. B", label: "fast", config: c.yaml, data: [data/fast], episode: 400, seeds: 5,
+      covers: [figB], thesis: {reading: "learns"}, verdict: "learns"}
+"""
+
+
+def _setup(tmp_path, registry=REGISTRY):
+    write_run_dir(tmp_path / "data" / "slow", name="slow", seeds=5, episodes=400, skill=0.3, write_curriculum=False)
+    write_run_dir(tmp_path / "data" / "fast", name="fast", seeds=5, episodes=400, skill=2.0, write_curriculum=False,
+                  rng=1)
+    (tmp_path / "results.yaml").write_text(registry)
+    (tmp_path / "RESULTS.md").write_text("# R\n\nintro\n\n<!-- report:main -->\nold\n<!-- /report:main -->\n\nend\n")
+    return tmp_path / "results.yaml", tmp_path / "RESULTS.md"
+
+
+def test_report_writes_the_tables_and_check_fails_where_text_or_data_disagree(tmp_path):
+    reg, res = _setup(tmp_path)
+    assert report.run(reg, res, check=True, root=tmp_path) == [f"{res}: table 'main' differs from what the data "
+                                                               "give (run asp-jax report)"]
+    assert report.run(reg, res, root=tmp_path) == []
+    text = res.read_text()
+    assert text.startswith("# R\n\nintro\n\n<!-- report:main -->\n") and text.endswith("<!-- /report:main -->\n\nend\n")
+    assert "| Fig. A | slow | ~0.2 |" in text and "CI" in text and "| fast | slow |" in text
+    assert report.run(reg, res, check=True, root=tmp_path) == []
+    # a hand-edited number is found
+    res.write_text(text.replace("| Fig. A | slow | ~0.2 | 0.", "| Fig. A | slow | ~0.2 | 9."))
+    assert any("differs" in p for p in report.run(reg, res, check=True, root=tmp_path))
+    # a row whose data lack seeds, or a required row without an experiment
+    reg.write_text(REGISTRY.replace("episode: 400, seeds: 5,\n      covers: [figB]", "episode: 400, seeds: 6,\n"
+                                    "      covers: []"))
+    found = report.run(reg, res, check=True, root=tmp_path)
+    assert any("b: 5 seeds in data/fast, the registry says 6" in p for p in found)
+    assert any("required row 'figB'" in p for p in found)
+
+
+def test_the_verdict_against_a_numeric_reading_comes_from_the_ci():
+    e = report.Entry(id="x", figure="F", label="x", config="c", data=(), episode=1, seeds=5, thesis={"value": 0.5})
+    assert report.verdict(e, (0.4, 0.6)) == "within noise of the thesis's reading"
+    assert report.verdict(e, (0.55, 0.7)) == "above the thesis's reading"
+    assert report.verdict(e, (0.1, 0.45)) == "below the thesis's reading"
+
+
+@pytest.mark.parametrize("text, match", [
+    ("experiments: {a: {figure: F}}", "experiment 'a': missing field 'label'"),
+    ("experiments: {a: {figure: F, label: l, config: c, data: d, episode: 1, seeds: 5, colour: red}}",
+     "unknown field 'colour'"),
+    ("experiments: {a: {figure: F, label: l, config: c, data: d, episode: 1, seeds: 5}}", "needs a 'verdict'"),
+    ("experiments: {}\ntables: {t: {rows: [nope]}}", "row 'nope' is not an experiment"),
+    ("[1, 2", "not valid YAML"),
+])
+def test_a_malformed_registry_is_one_line(tmp_path, text, match):
+    (tmp_path / "r.yaml").write_text(text)
+    with pytest.raises(UserError, match=match):
+        report.load(tmp_path / "r.yaml")
+
+
+def test_the_command_exits_non_zero_on_a_difference(tmp_path, capsys, monkeypatch):
+    reg, res = _setup(tmp_path)
+    monkeypatch.chdir(tmp_path)  # the registry's paths are relative to where the command runs
+    assert cli.main(["report", "--registry", str(reg), "--results", str(res), "--check"]) == 1
+    assert "differs" in capsys.readouterr().err
+    assert cli.main(["report", "--registry", str(reg), "--results", str(res)]) == 0
+    assert cli.main(["report", "--registry", str(reg), "--results", str(res), "--check"]) == 0
