@@ -36,6 +36,7 @@ with layer norm in Q.
         --json bench/data/brax_dense.json
     python bench/bench_brax.py --task sparse --json bench/data/brax_sparse.json  # adds asp-her-5
     python bench/bench_brax.py --quick   # smoke: brax-ppo-1 and brax-sac-1 at tiny sizes, 2 evaluations
+    python bench/bench_brax.py --from-json bench/data/brax_dense.json --plot docs/img/brax_dense.png
 """
 
 from __future__ import annotations
@@ -208,7 +209,9 @@ def run_row(name: str, task: str, budget: float, stop_at: float, quick: bool) ->
     info = [json.loads((d / "worker.json").read_text()) for d in dirs if (d / "worker.json").exists()]
     pts = tts.curve([r for d in dirs for r in tts.read_rows(d / "metrics.csv")], seeds)
     last = pts[-1] if pts else None
-    reached = bool(last and stop_at > 0 and last["eval_success"] >= stop_at)
+    # ever reached: Brax's seeds stop at their next callback after the stop file, so the curve may end on
+    # one more evaluation below stop_at
+    reached = bool(stop_at > 0 and tts.time_to(pts, stop_at) is not None)
     finished = bool(info) and not any(i.get("stopped_early") for i in info)  # ran to its config's end
     return {"name": name, "task": task, "library": lib, "recipe": algo, "seeds": seeds, "budget_s": budget,
             "stop_at": stop_at, "process_wall_s": round(time.time() - t_launch, 2), "load_before": load_before,
@@ -230,6 +233,8 @@ def main(argv=None) -> None:
     p.add_argument("--stop-at", type=float, default=0.8, help="stop a row at this mean eval success (0: never)")
     p.add_argument("--quick", action="store_true", help="smoke: brax-ppo-1, brax-sac-1 at tiny sizes, 2 evaluations")
     p.add_argument("--json", type=Path)
+    p.add_argument("--plot", type=Path, help="draw the rows' curves (with --from-json: of that file's rows)")
+    p.add_argument("--from-json", type=Path, help="no runs: the table and --plot of an earlier --json file")
     p.add_argument("--worker", choices=("asp", "ppo", "sac"), help=argparse.SUPPRESS)
     p.add_argument("--worker-out", type=Path, help=argparse.SUPPRESS)
     p.add_argument("--config", type=Path, help=argparse.SUPPRESS)
@@ -240,6 +245,14 @@ def main(argv=None) -> None:
         return worker_asp(a.worker_out, a.config, a.seeds, a.budget, a.stop_at, a.t_launch)
     if a.worker:
         return worker_brax(a.worker_out, a.worker, a.task, a.seed, a.budget, a.t_launch, a.quick)
+    if a.from_json:
+        results = json.loads(a.from_json.read_text())["results"]
+        tts.print_header()
+        for r in results:
+            tts.print_row(r)
+        if a.plot:
+            tts.plot(results, a.plot, title=f"UR3e {results[0]['task']}: asp_jax and Brax, evaluation success")
+        return None
     default = ["asp-td3", "brax-sac", "brax-ppo"] + (["asp-her"] if a.task == "sparse" else [])
     runs = a.runs or ([f"{r}-1" for r in ("brax-ppo", "brax-sac")] if a.quick else [f"{r}-{a.seeds}" for r in default])
     budget = 600.0 if a.quick and a.budget == 1800.0 else a.budget
@@ -260,6 +273,8 @@ def main(argv=None) -> None:
             a.json.write_text(json.dumps({"info": info, "results": results, "loadavg_after": os.getloadavg()},
                                          indent=1))
     print("Brax has no HER: the brax-* rows learn from the env's own reward only.")
+    if a.plot:
+        tts.plot(results, a.plot, title=f"UR3e {a.task}: asp_jax and Brax, evaluation success")
 
 
 if __name__ == "__main__":

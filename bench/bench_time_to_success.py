@@ -285,7 +285,11 @@ def merge(paths: list[Path], json_out: Path | None, plot_out: Path | None) -> No
         plot(results, plot_out)
 
 
-def plot(results: list[dict], path: Path) -> None:
+LIBRARIES = {"asp": "asp_jax", "sb3": "SB3", "brax": "Brax"}
+
+
+def plot(results: list[dict], path: Path,
+         title: str = "UR3e sparse, HER: evaluation success against time and env steps") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -297,7 +301,7 @@ def plot(results: list[dict], path: Path) -> None:
         if not r["curve"]:
             continue
         style = "-" if r["library"] == "asp" else "--"
-        label = f"{'asp_jax' if r['library'] == 'asp' else 'SB3'} {r['recipe']}, {r['seeds']} seed(s)" + (
+        label = f"{LIBRARIES.get(r['library'], r['library'])} {r['recipe']}, {r['seeds']} seed(s)" + (
             f" (seed {r['first_seed']})" if r.get("first_seed") else "")
         if several_machines:
             label += f" ({r['machine']})"
@@ -312,7 +316,7 @@ def plot(results: list[dict], path: Path) -> None:
     axes[0].set_ylabel("mean eval success (20 goals from home)")
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, frameon=False)
-    fig.suptitle("UR3e sparse, HER: evaluation success against time and env steps")
+    fig.suptitle(title)
     fig.tight_layout(rect=(0, 0.045 * ((len(labels) + 1) // 2), 1, 1))
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
