@@ -18,6 +18,7 @@ Random goals give the reference: the coverage a curriculum reaches with the same
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import jax
 import jax.numpy as jnp
@@ -54,10 +55,13 @@ def target_cell_index(grid: GoalGrid, goals: jax.Array) -> tuple[jax.Array, jax.
     return flat, inside & jnp.asarray(grid.target)[flat]
 
 
+@functools.lru_cache(maxsize=8)
 def goal_grid(env, cells: int, seed: int = 0) -> GoalGrid:
-    """The grid of ``env``'s target goal space (``TARGET_DRAWS`` draws of its ``sample_goal``)."""
-    keys = jax.random.split(jax.random.PRNGKey(seed), TARGET_DRAWS)
-    g = np.asarray(jax.jit(jax.vmap(env.sample_goal))(keys), np.float64)
+    """The grid of ``env``'s target goal space (``TARGET_DRAWS`` draws of its ``sample_goal``), computed
+    eagerly, also inside a trace, and once per env instance (the program and MEGA share it)."""
+    with jax.ensure_compile_time_eval():
+        keys = jax.random.split(jax.random.PRNGKey(seed), TARGET_DRAWS)
+        g = np.asarray(jax.jit(jax.vmap(env.sample_goal))(keys), np.float64)
     lo, hi = g.min(0), g.max(0)
     pad = 1e-6 * np.maximum(hi - lo, 1e-6)  # the largest draw falls inside the last cell
     grid = GoalGrid(lo=(lo - pad).astype(np.float32), hi=(hi + pad).astype(np.float32), cells=int(cells),

@@ -81,9 +81,8 @@ class Program:
 
     @functools.cached_property
     def goal_grid(self) -> diversity.GoalGrid:
-        """The grid of the goal-diversity metrics over the env's target goal space (eagerly, even in a trace)."""
-        with jax.ensure_compile_time_eval():
-            return diversity.goal_grid(self.env, self.cfg.train.goal_grid_cells)
+        """The grid of the goal-diversity metrics over the env's target goal space."""
+        return diversity.goal_grid(self.env, self.cfg.train.goal_grid_cells)
 
     @classmethod
     def build(cls, cfg: Config) -> Program:

@@ -118,11 +118,11 @@ def values(entry: Entry, root: Path = ROOT) -> np.ndarray:
     for d in dirs:
         if not (d / "metrics.csv").is_file():
             raise UserError(f"{entry.id}: {d} has no metrics.csv")
-    runs = plots.load_runs(dirs)
-    if len(runs) != 1:
+    rows = plots.summary_table(dirs, (entry.episode,))  # one row per run: seed pieces of one config combine
+    if len(rows) != 1:
         raise UserError(f"{entry.id}: its data directories are not the seed pieces of one config "
                         f"({', '.join(entry.data)})")
-    row = plots.summary_table(dirs, (entry.episode,))[0]
+    row = rows[0]
     return np.array([np.nan if v is None else v for v in row["at"][entry.episode]["values"]], np.float64)
 
 
@@ -148,12 +148,13 @@ def verdict(entry: Entry, ci: tuple[float, float]) -> str:
     return "above the thesis's reading" if lo > v else "below the thesis's reading"
 
 
-def _cell(vals: np.ndarray) -> str:
+def _cell(vals: np.ndarray, per_seed: bool = True) -> str:
     if not len(stats.finite(vals)):
         return "–"
     s = stats.summary(stats.finite(vals))
     lo, hi = s["ci"]
-    return f"{s['mean']:.2f} [{lo:.2f}, {hi:.2f}] ({', '.join(f'{x:.2f}' for x in stats.finite(vals))})"
+    seeds = f" ({', '.join(f'{x:.2f}' for x in s['values'])})" if per_seed else ""
+    return f"{s['mean']:.2f} [{lo:.2f}, {hi:.2f}]{seeds}"
 
 
 def render_table(reg: Registry, name: str, vals: dict[str, np.ndarray]) -> str:
@@ -175,8 +176,7 @@ def render_table(reg: Registry, name: str, vals: dict[str, np.ndarray]) -> str:
         if e.thesis.get("section"):
             reading += f" ({e.thesis['section']})"
         if brief:
-            cell = _cell(v).split(" (")[0]
-            lines.append("| " + " | ".join([e.figure, e.label, reading, cell, f"{e.episode:,}",
+            lines.append("| " + " | ".join([e.figure, e.label, reading, _cell(v, per_seed=False), f"{e.episode:,}",
                                             verdict(e, s["ci"])]) + " |")
             continue
         data = ", ".join(f"`{Path(d).name}`" for d in e.data)

@@ -39,9 +39,8 @@ class MEGA(Teacher):
 
     @functools.cached_property
     def goal_grid(self) -> diversity.GoalGrid:
-        """The diversity metrics' grid (``train.goal_grid_cells``), for ``mega_target_only``."""
-        with jax.ensure_compile_time_eval():
-            return diversity.goal_grid(self.env, self.cfg.train.goal_grid_cells)
+        """The diversity metrics' grid (``train.goal_grid_cells``; the program's), for ``mega_target_only``."""
+        return diversity.goal_grid(self.env, self.cfg.train.goal_grid_cells)
 
     def propose(self, state, bob, buffer, inits, random_goals, reset_keys, key):
         cur = self.cfg.curriculum
