@@ -171,6 +171,10 @@ def cmd_config(args) -> int:
         return 0
     if args.config is None:
         raise UserError("config needs a CONFIG file (or --fields)")
+    if args.migrate:
+        notes = C.migrate_file(args.config)
+        print("\n".join(f"{args.config}: {n}" for n in notes) if notes else f"{args.config}: already in today's layout")
+        return 0
     print(C.dump(_load_config(args)), end="")
     return 0
 
@@ -310,6 +314,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("config", type=Path, nargs="?")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
     p.add_argument("--fields", action="store_true", help="list every config field with its allowed values")
+    p.add_argument("--migrate", action="store_true", help="rewrite CONFIG, written before teachers had their own "
+                                                          "sections, in today's layout (comments kept)")
     p.set_defaults(func=cmd_config, seeds=None)
 
     p = sub.add_parser("envs", help="list registered environments")

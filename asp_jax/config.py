@@ -9,9 +9,13 @@ Sections (thesis names in brackets):
 - ``env``: which environment and its task options (§4.1).
 - ``ppo``: Alice's learner [Tables 5.1, 6.1, 7.1]. Also the learner of single-task PPO runs.
 - ``td3``: Bob's learner [Tables 5.3, 6.1, 7.1, 7.2]. Also the learner of single-task TD3/DDPG runs.
-- ``curriculum``: how Bob's goals are chosen: ``random``, ``asp`` (Algorithms 1-3), ``her`` (§7.3.3),
-  ``vds`` (value disagreement), ``mega`` (minimum density; both not in the thesis), or ``none`` for
-  single-task envs such as Pendulum.
+- ``curriculum``: who chooses Bob's goals, ``name``: a registered teacher (``asp_jax.curricula``: ``random``,
+  ``asp``, ``her``, ``vds``, ``mega``), or ``none`` for single-task envs such as Pendulum. The teacher's own
+  options are the section of its name (``curriculum: {name: asp, asp: {alice_reward: time}}``), a dataclass
+  its module defines and registers (``register_teacher``: also its cross-checks), so this module names no
+  teacher option; ``her`` holds HER relabelling (§7.3.3), read where Bob's minibatches are relabelled. A
+  section or option the chosen teacher ignores is refused in one line; so is a flat key of before issue 38,
+  naming its new place (``migrate``, ``asp-jax config --migrate FILE``; run directories migrate on read).
 - ``train``: sizes of the compiled program, evaluation and checkpoint cadence.
 
 Static vs traced: integer sizes (hidden sizes, batch sizes, horizons, buffer capacity) fix array shapes
@@ -22,9 +26,12 @@ learners as traced arrays so one program can ``vmap`` over them.
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
 import re
+import sys
 import typing
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -80,8 +87,38 @@ def _f(default, *, doc: str = "", lo=None, hi=None, lo_open=False, hi_open=False
     return field(default=default, metadata=meta)
 
 
-ENV_NAMES = ["pointmass", "ur3e", "pendulum"]  # asp_jax.envs.register adds a new env's name
-CURRICULA = ["none", "random", "asp", "her", "vds", "mega"]  # curricula.register adds a new teacher's name
+ENV_NAMES = ["pointmass", "maze", "ur3e", "pendulum"]  # asp_jax.envs.register adds a new env's name
+CURRICULA = ["none"]  # and every registered teacher (register_teacher; the built-ins on first use, teacher_schema)
+option = _f  # a teacher's options class declares its fields with it (e.g. asp_jax.curricula.asp.ASPConfig)
+
+
+@dataclass(frozen=True)
+class TeacherSchema:
+    """What the config knows of a teacher; ``curricula.register`` records it from the teacher's class."""
+
+    options: type | None = None  # its section: a frozen dataclass of ``option`` fields, YAML key = its name
+    relabels: bool = False  # it HER-relabels Bob's minibatches, so curriculum.her applies
+    check: Callable[[Any, str], None] | None = None  # check(cfg, source): its cross-checks, raising ConfigError
+    moved: Mapping[str, str] = field(default_factory=dict)  # flat curriculum key before issue 38 -> its field
+
+
+TEACHER_SCHEMAS: dict[str, TeacherSchema] = {}
+HER_MOVED = {"her_strategy": "strategy", "her_k": "k", "her_terminal": "terminal"}  # before issue 38
+
+
+def register_teacher(name: str, schema: TeacherSchema) -> None:
+    TEACHER_SCHEMAS[name] = schema
+    if name not in CURRICULA:  # so a config may name it
+        CURRICULA.append(name)
+
+
+def teacher_schema(name: str) -> TeacherSchema:
+    """The registered schema of teacher ``name`` (an empty one for ``none`` and unknown names). The built-in
+    teachers register when ``asp_jax.curricula`` is imported, which this does on first use: the config
+    layer holds the registry, the teachers fill it, and no module imports the other at load."""
+    if "asp_jax.curricula" not in sys.modules:
+        importlib.import_module("asp_jax.curricula")
+    return TEACHER_SCHEMAS.get(name, TeacherSchema())
 
 
 @dataclass(frozen=True)
@@ -89,7 +126,8 @@ class EnvConfig:
     name: str = _f("pointmass", doc="registered env name", choices=ENV_NAMES)
     dim: int = _f(2, doc="pointmass: dimension N", choices=(1, 2))
     reward: str = _f("sparse", doc="sparse: 1 on success else 0; dense: -distance", choices=("sparse", "dense"))
-    init: str = _f("home", doc="initial state: home (pointmass: origin) or random", choices=("home", "random"))
+    init: str = _f("home", doc="initial state: home (pointmass: origin; maze: (-1, -1)) or random",
+                   choices=("home", "random"))
     goal_sampler: str = _f(
         "spherical", doc="ur3e goal sampler (eq. 4.3) or uniform in volume", choices=("spherical", "uniform")
     )
@@ -156,7 +194,7 @@ class TD3Config:
     per_recent: float = _f(0.0, lo=0.0, hi=1.0, doc="share of each minibatch drawn uniformly from the "
                                                     "per_recent_window newest transitions (the thesis's recency bias)")
     per_recent_window: int = _f(10_000, lo=1, doc="prioritized replay: transitions counted as recent")
-    bc_coef: float = _f(0.0, lo=0.0, doc="imitation loss weight on the demonstration rows (curriculum.demo_buffer; "
+    bc_coef: float = _f(0.0, lo=0.0, doc="imitation loss weight on the demonstration rows (curriculum.asp.demo_buffer; "
                                          "Nair et al. 2018); 0 = the demos train the critic only")
     q_filter: bool = _f(True, doc="imitation loss only where Q(s, a_demo) > Q(s, mu(s)) (Nair et al.'s Q-filter)")
 
@@ -166,53 +204,41 @@ class TD3Config:
 
 
 @dataclass(frozen=True)
+class HERConfig:
+    """``curriculum.her``: HER relabelling of Bob's minibatches (§7.3.3, Table 7.2; ``asp_jax.hindsight``), read
+    by a teacher that relabels (``her``) or under ``curriculum.hindsight``."""
+
+    strategy: str = _f("future", choices=("future", "final", "episode"))
+    k: int = _f(4, lo=0, doc="relabelled goals per transition")
+    terminal: str = _f("success", choices=("success", "stored"),
+                       doc="a relabelled transition is terminal where it reaches its new goal (success), or keeps "
+                           "its stored termination as SB3's HerReplayBuffer (stored)")
+
+
+@dataclass(frozen=True)
 class CurriculumConfig:
+    """Who chooses Bob's goals: the teacher ``name``, and its own options in the section of that name
+    (``curriculum: {name: asp, asp: {...}}``; the class ``options`` of its teacher, ``register_teacher``)."""
+
     name: str = _f("random", choices=CURRICULA)
-    alice_reward: str = _f("time", choices=("time", "time_bounded", "sparse"), doc="Alice's reward (§6.2)")
-    stop_threshold: float = _f(0.2, lo=0.0, doc="STOP when ||a||_2 / action_dim < threshold (time rewards)")
-    stop: str = _f("norm", choices=("norm", "head"), doc="Alice's STOP: a small action norm (eq. 6.5), or a "
-                                                      "separate output of her policy (head; thesis §8)")
-    stop_head_at: float = _f(2.0, doc="stop: head: STOP where Alice's STOP output exceeds this (her policy starts "
-                                      "at mean 0, std 1: 2.3 % per step)")
-    dynamic_window: bool = _f(False, doc="eq. 6.2: Alice's limit +1 after Bob succeeds, -1 after he fails")
-    behaviour_cloning: bool = _f(False, doc="relabel Alice's trajectory with g into Bob's buffer if Bob failed")
-    demo_buffer: bool = _f(False, doc="asp: Alice's relabelled trajectories (as behaviour_cloning) go to a "
-                                      "separate demonstration buffer of Bob instead (thesis §7.4; Nair et al. 2018)")
-    demo_buffer_size: int = _f(100_000, lo=1, doc="demo_buffer: capacity in transitions per seed")
-    demo_batch: int = _f(8, lo=1, doc="demo_buffer: rows of each of Bob's minibatches from it (of td3.batch_size)")
-    random_init: bool = _f(False, doc="ASP episodes start from random initial states")
-    random_goal_every: int = _f(0, lo=0, doc="every k-th episode Bob gets a random goal (0 = never)")
-    num_alices: int = _f(1, lo=1, doc="several Alices (see alices)")
-    alices: str = _f("turns", choices=("turns", "svpg"),
-                     doc="several Alices take turns, one playing all slots of an iteration (§6.5), or all play "
-                         "(num_envs / num_alices slots each) and update together by Stein variational policy "
-                         "gradient, kept apart by its kernel (svpg; the thesis's §7.4 proposal, Liu et al. 2017)")
-    svpg_temperature: float = _f(1.0, lo=0.0, lo_open=True,
-                                 doc="svpg: alpha, the PPO gradients are divided by it (larger: more repulsion)")
-    vds_candidates: int = _f(64, lo=1, doc="vds: target-space goals scored per slot by Bob's critic disagreement")
-    mega_candidates: int = _f(64, lo=1, doc="mega: achieved goals from Bob's replay scored per slot by density")
-    mega_kde_samples: int = _f(256, lo=1, doc="mega: achieved goals of the density estimate per slot")
-    mega_bandwidth: float = _f(0.1, lo=0.0, lo_open=True, doc="mega: Gaussian kernel width, in goal units")
-    mega_target_only: bool = _f(False, doc="mega: only candidates in the target goal space's cells (train.goal_grid_"
-                                           "cells) are proposed, else the slot's random goal (not in MEGA)")
-    her_strategy: str = _f("future", choices=("future", "final", "episode"))
-    her_k: int = _f(4, lo=0, doc="relabelled goals per transition")
-    hindsight: bool = _f(False, doc="HER relabelling (her_k, her_strategy) of Bob's minibatches under asp/random too"
-                                    " (not in the thesis); 'her' always relabels")
-    her_terminal: str = _f("success", choices=("success", "stored"),
-                           doc="HER: a relabelled transition is terminal where it reaches its new goal (success), "
-                               "or keeps its stored termination as SB3's HerReplayBuffer (stored)")
-    # The thesis-faithful choices of the vectorised loop (issue 18); the first value of each is the
-    # "vectorised" variant the published asp_jax results ran with.
-    alice_updates: str = _f("iteration", choices=("iteration", "episode"),
-                            doc="Alice's PPO updates: one per iteration on its B episodes (vectorised), or one per "
-                                "episode, B in slot order (the thesis: one per episode)")
-    window_per: str = _f("slot", choices=("slot", "seed"),
-                         doc="dynamic windowing: one window per slot moved by that slot's episodes (vectorised), "
-                             "or one per seed moved by every episode's outcome in slot order (eq. 6.2 per episode)")
-    stop_step: str = _f("recorded", choices=("recorded", "dropped"),
-                        doc="Alice's STOP decision: a step of her trajectory carrying her reward (recorded), or "
-                            "not recorded, her reward on her last move (dropped; Algorithm 2)")
+    hindsight: bool = _f(False, doc="HER relabelling (curriculum.her) of Bob's minibatches under a teacher that does "
+                                    "not relabel (not in the thesis); 'her' always relabels")
+    her: HERConfig = field(default_factory=HERConfig)
+    options: Any = field(default=None, metadata={"doc": "the teacher's own section, YAML key: its name"})
+
+    @property
+    def relabels(self) -> bool:
+        """Bob's minibatches are HER-relabelled (``curriculum.her`` applies)."""
+        return self.hindsight or teacher_schema(self.name).relabels
+
+    def __getattr__(self, key: str) -> Any:
+        """``cfg.curriculum.asp`` is the options of teacher ``asp`` where it is the chosen one, as in YAML."""
+        if not key.startswith("_") and key not in ("name", "options"):
+            if key == self.name and self.options is not None:
+                return self.options
+            if key in TEACHER_SCHEMAS:
+                raise AttributeError(f"curriculum {self.name!r} holds no options of teacher {key!r}")
+        raise AttributeError(key)
 
 
 @dataclass(frozen=True)
@@ -260,8 +286,21 @@ class Config:
 
 
 def to_dict(cfg: Any) -> dict:
-    """Plain YAML/JSON values: tuple fields (``train.seed_ids``) become lists."""
-    return dataclasses.asdict(cfg, dict_factory=lambda kv: {k: list(v) if isinstance(v, tuple) else v for k, v in kv})
+    """Plain YAML/JSON values: tuple fields (``train.seed_ids``) become lists; ``curriculum`` holds ``her`` only
+    where it applies and the teacher's options under the teacher's name."""
+    plain = lambda x: dataclasses.asdict(x, dict_factory=lambda kv: {k: list(v) if isinstance(v, tuple) else v
+                                                                      for k, v in kv})
+    if isinstance(cfg, CurriculumConfig):
+        out = {"name": cfg.name, "hindsight": cfg.hindsight}
+        if cfg.relabels:
+            out["her"] = plain(cfg.her)
+        if cfg.options is not None:
+            out[cfg.name] = plain(cfg.options)
+        return out
+    out = plain(cfg)
+    if isinstance(cfg, Config):
+        out["curriculum"] = to_dict(cfg.curriculum)
+    return out
 
 
 def _hints(cls) -> dict:
@@ -346,13 +385,87 @@ def _build(cls, data: Any, prefix: str, source: str):
     kwargs = {}
     for name, value in data.items():
         f, typ, where = fields[name], hints[name], f"{source}: {prefix}{name}"
-        if dataclasses.is_dataclass(typ):
+        if typ is CurriculumConfig:
+            kwargs[name] = _build_curriculum(value, f"{prefix}{name}.", source)
+        elif dataclasses.is_dataclass(typ):
             kwargs[name] = _build(typ, value, f"{prefix}{name}.", source)
         else:
             value = _coerce(value, typ, where)
             _check_range(value, f, where)
             kwargs[name] = value
     return cls(**kwargs)
+
+
+def _moved(key: str) -> tuple[str, str] | None:
+    """(section, field) of a flat curriculum key from before teachers had sections (issue 38), else None."""
+    if key in HER_MOVED:
+        return "her", HER_MOVED[key]
+    return next(((t, s.moved[key]) for t, s in TEACHER_SCHEMAS.items() if key in s.moved), None)
+
+
+def _build_curriculum(data: Any, prefix: str, source: str) -> CurriculumConfig:
+    """``curriculum``: the teacher's name, ``hindsight``, ``her`` where Bob's minibatches are relabelled, and
+    the section named after the teacher with its own options; any other key is refused in one line."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: curriculum must be a mapping, got {data!r}")
+    fields = {f.name: f for f in dataclasses.fields(CurriculumConfig)}
+    name = _coerce(data.get("name", fields["name"].default), str, f"{source}: {prefix}name")
+    schema = teacher_schema(name)  # (first: it registers the built-in teachers' names)
+    _check_range(name, fields["name"], f"{source}: {prefix}name")
+    hindsight = _coerce(data.get("hindsight", fields["hindsight"].default), bool, f"{source}: {prefix}hindsight")
+    relabels = hindsight or schema.relabels
+    for key in data:
+        if key in ("name", "hindsight") or (key == "her" and relabels) or (key == name and schema.options):
+            continue
+        if key == "her":
+            raise ConfigError(f"{source}: {prefix}her: HER relabelling options, but teacher {name!r} does not "
+                              f"relabel and {prefix}hindsight is false; remove the section or set hindsight: true")
+        moved = _moved(key)
+        if moved and (moved[0] == name or (moved[0] == "her" and relabels)):
+            raise ConfigError(f"{source}: {prefix}{key} is now {prefix}{moved[0]}.{moved[1]} (each teacher's options "
+                              f"have their own section); 'asp-jax config --migrate FILE' rewrites a config file")
+        if moved:
+            whose = "HER relabelling" if moved[0] == "her" else f"teacher {moved[0]!r}"
+            raise ConfigError(f"{source}: {prefix}{key}: an option of {whose} (now {prefix}{moved[0]}.{moved[1]}), "
+                              f"which teacher {name!r} ignores; remove it")
+        if TEACHER_SCHEMAS.get(key, TeacherSchema()).options is not None:
+            raise ConfigError(f"{source}: {prefix}{key}: options of teacher {key!r}, but {prefix}name is {name!r}, "
+                              f"which ignores them; remove the section or set name: {key}")
+        allowed = ["name", "hindsight"] + ["her"] * relabels + [name] * (schema.options is not None)
+        raise ConfigError(f"{source}: unknown field {prefix + key!r}; allowed in curriculum with teacher {name!r}: "
+                          + ", ".join(allowed))
+    her = _build(HERConfig, data.get("her") or {}, f"{prefix}her.", source)
+    options = _build(schema.options, data.get(name) or {}, f"{prefix}{name}.", source) if schema.options else None
+    return CurriculumConfig(name=name, hindsight=hindsight, her=her, options=options)
+
+
+def migrate(data: dict) -> tuple[dict, list[str]]:
+    """A config mapping written before teachers had sections (issue 38: flat ``curriculum`` keys) in today's
+    layout, and one line per key moved or dropped. A key of a teacher other than the chosen one (or of HER
+    relabelling where nothing relabels) was ignored by the run, so it is dropped; its note says so unless it
+    held its default (resolved configs hold every key). A mapping in today's layout comes back unchanged."""
+    cur = data.get("curriculum") if isinstance(data, dict) else None
+    if not isinstance(cur, dict):
+        return data, []
+    name = cur.get("name", "random")
+    schema = teacher_schema(name) if isinstance(name, str) else TeacherSchema()
+    relabels = cur.get("hindsight") is True or schema.relabels
+    new, notes = {}, []
+    for key, value in cur.items():
+        moved = _moved(key)
+        if moved is None:
+            new[key] = {**new.get(key, {}), **value} if isinstance(value, dict) else value
+            continue
+        section, fld = moved
+        if section == name or (section == "her" and relabels):
+            new[section] = {**new.get(section, {}), fld: value}
+            notes.append(f"curriculum.{key} -> curriculum.{section}.{fld}")
+            continue
+        cls = HERConfig if section == "her" else TEACHER_SCHEMAS[section].options
+        default = next(f.default for f in dataclasses.fields(cls) if f.name == fld)
+        if value != default:
+            notes.append(f"curriculum.{key} = {value!r} dropped: teacher {name!r} ignores it (and the run did)")
+    return {**data, "curriculum": new}, notes
 
 
 def _cross_checks(cfg: Config, source: str) -> None:
@@ -364,45 +477,16 @@ def _cross_checks(cfg: Config, source: str) -> None:
         raise ConfigError(
             f"{source}: curriculum.name = 'none': env {e.name!r} is goal-conditioned; use random, asp or her"
         )
-    if c.hindsight and (c.name == "none" or c.her_k < 1):
+    if c.hindsight and (c.name == "none" or c.her.k < 1):
         raise ConfigError(
-            f"{source}: curriculum.hindsight = true needs a goal-conditioned curriculum and curriculum.her_k >= 1"
-            f" (got name {c.name!r}, her_k {c.her_k})"
+            f"{source}: curriculum.hindsight = true needs a goal-conditioned curriculum and curriculum.her.k >= 1"
+            f" (got name {c.name!r}, her.k {c.her.k})"
         )
-    if c.name == "vds" and cfg.td3.algo != "td3":
-        raise ConfigError(f"{source}: curriculum.name = 'vds' scores goals by the disagreement of TD3's twin "
-                          f"critics; td3.algo = {cfg.td3.algo!r} has one critic")
-    if c.demo_buffer and (c.name != "asp" or c.behaviour_cloning or c.demo_batch >= cfg.td3.batch_size):
-        raise ConfigError(
-            f"{source}: curriculum.demo_buffer = true needs curriculum.name 'asp' (got {c.name!r}), "
-            f"behaviour_cloning false (got {c.behaviour_cloning}) and demo_batch < td3.batch_size "
-            f"(got {c.demo_batch} >= {cfg.td3.batch_size})"
-        )
-    if c.alices == "svpg" and (c.name != "asp" or c.num_alices < 2 or cfg.train.num_envs % c.num_alices
-                               or c.alice_updates != "iteration"
-                               or (cfg.train.num_envs // c.num_alices * cfg.ppo.max_steps) % cfg.ppo.num_minibatches):
-        raise ConfigError(
-            f"{source}: curriculum.alices = 'svpg' needs curriculum.name 'asp' (got {c.name!r}), num_alices >= 2 "
-            f"dividing train.num_envs (got {c.num_alices} and {cfg.train.num_envs}), alice_updates 'iteration' "
-            f"(got {c.alice_updates!r}) and ppo.num_minibatches ({cfg.ppo.num_minibatches}) dividing each Alice's "
-            f"padded steps (num_envs / num_alices x ppo.max_steps)"
-        )
-    if cfg.td3.bc_coef > 0 and not c.demo_buffer:
-        raise ConfigError(f"{source}: td3.bc_coef = {cfg.td3.bc_coef}: the imitation loss needs "
-                          f"curriculum.demo_buffer = true")
-    if e.name == "pointmass" and e.reward != "sparse":
-        raise ConfigError(f"{source}: env.reward = {e.reward!r}: the point mass has only the 'sparse' reward")
-    steps = cfg.train.num_envs * cfg.ppo.max_steps
-    if c.name == "asp" and c.alice_updates == "episode" and cfg.ppo.max_steps % cfg.ppo.num_minibatches:
-        raise ConfigError(
-            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide ppo.max_steps "
-            f"({cfg.ppo.max_steps}), the padded steps of one episode's update (curriculum.alice_updates: episode)"
-        )
-    if c.name == "asp" and steps % cfg.ppo.num_minibatches:
-        raise ConfigError(
-            f"{source}: ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide train.num_envs x "
-            f"ppo.max_steps ({steps}), the padded steps of Alice's update"
-        )
+    if e.name in ("pointmass", "maze") and e.reward != "sparse":
+        raise ConfigError(f"{source}: env.reward = {e.reward!r}: the {e.name} has only the 'sparse' reward")
+    check = teacher_schema(c.name).check
+    if check is not None:  # the teacher's own cross-checks (its options against the rest)
+        check(cfg, source)
     if not cfg.name or cfg.name.startswith(".") or any(c in cfg.name for c in "/\\") or not cfg.name.isprintable():
         raise ConfigError(f"{source}: name = {cfg.name!r}: must be a plain name (no / or \\, not starting with "
                           "a dot): it names the run's folder under runs/")
@@ -466,8 +550,20 @@ def _deepcopy(d: Any) -> Any:
     return {k: _deepcopy(v) for k, v in d.items()} if isinstance(d, dict) else d
 
 
-def load(path: str | Path, overrides: list[str] | dict | None = None) -> Config:
-    """Loads and validates a YAML config; raises :class:`ConfigError` with a one-line message."""
+def load(path: str | Path, overrides: list[str] | dict | None = None, *, old_layout: bool = False) -> Config:
+    """Loads and validates a YAML config; raises :class:`ConfigError` with a one-line message.
+    ``old_layout``: a file written before teachers had sections is migrated in memory (run directories)."""
+    data = read(path)
+    if old_layout:
+        data = migrate(data)[0]
+    if overrides:
+        data = apply_overrides(data, overrides)
+    data.setdefault("name", Path(path).stem)
+    return from_dict(data, source=str(path))
+
+
+def read(path: str | Path) -> dict:
+    """A YAML config file as a mapping, unvalidated; one line if it cannot be read or parsed."""
     path = Path(path)
     try:
         text = path.read_text()
@@ -485,10 +581,38 @@ def load(path: str | Path, overrides: list[str] | dict | None = None) -> Config:
         data = {}
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping of sections at the top level")
-    if overrides:
-        data = apply_overrides(data, overrides)
-    data.setdefault("name", path.stem)
-    return from_dict(data, source=str(path))
+    return data
+
+
+def migrate_file(path: str | Path) -> list[str]:
+    """``asp-jax config --migrate``: rewrites a config file of before issue 38 in today's layout (atomically,
+    after validating it) and returns one line per change; [] for a file already in it. Only the top-level
+    ``curriculum`` entry is rewritten, so every other line and comment stays; comments mentioning an old
+    dotted key get its new name."""
+    from asp_jax.files import atomic_write_text
+
+    path = Path(path)
+    data = read(path)
+    new, notes = migrate(data)
+    if new == data:
+        return []
+    from_dict({"name": path.stem, **new}, source=str(path))  # refuse to write a config that would not load
+
+    def renamed(m: re.Match) -> str:
+        moved = _moved(m.group(1))
+        return f"curriculum.{moved[0]}.{moved[1]}" if moved else m.group(0)
+
+    lines = [re.sub(r"curriculum\.(\w+)", renamed, ln) if ln.lstrip().startswith("#") else ln
+             for ln in path.read_text().splitlines()]
+    entry = yaml.safe_dump({"curriculum": new["curriculum"]}, sort_keys=False, default_flow_style=None, width=100)
+    start = next((i for i, ln in enumerate(lines) if ln.startswith("curriculum:")), None)
+    if start is None:  # not a block mapping at the top: the whole file in block style, its comments first
+        body = [ln for ln in lines if ln.lstrip().startswith("#")] + [yaml.safe_dump(new, sort_keys=False)]
+    else:
+        end = next((i for i in range(start + 1, len(lines)) if lines[i][:1] not in ("", " ", "\t", "#")), len(lines))
+        body = lines[:start] + entry.rstrip("\n").splitlines() + lines[end:]
+    atomic_write_text(path, "\n".join(body).rstrip("\n") + "\n")
+    return notes or ["curriculum: sections reordered"]
 
 
 def dump(cfg: Config) -> str:
@@ -501,7 +625,15 @@ def field_docs(cls=Config, prefix: str = "") -> list[tuple[str, Any, str, str]]:
     hints = _hints(cls)
     for f in dataclasses.fields(cls):
         typ = hints[f.name]
-        if dataclasses.is_dataclass(typ):
+        if typ is CurriculumConfig:
+            teacher_schema("random")  # the built-in teachers' names and sections
+            rows += field_docs(typ, prefix + f.name + ".")
+            for name, schema in TEACHER_SCHEMAS.items():
+                if schema.options is not None:
+                    rows += field_docs(schema.options, f"{prefix}{f.name}.{name}.")
+        elif f.name == "options" and cls is CurriculumConfig:
+            continue
+        elif dataclasses.is_dataclass(typ):
             rows += field_docs(typ, prefix + f.name + ".")
         else:
             rows.append((prefix + f.name, f.default, _allowed(f), f.metadata.get("doc", "")))
@@ -509,6 +641,7 @@ def field_docs(cls=Config, prefix: str = "") -> list[tuple[str, Any, str, str]]:
 
 
 __all__ = [
-    "Config", "ConfigError", "CurriculumConfig", "EnvConfig", "PPOConfig", "TD3Config", "TrainConfig",
-    "apply_overrides", "dump", "from_dict", "load", "to_dict", "field_docs",
+    "Config", "ConfigError", "CurriculumConfig", "EnvConfig", "HERConfig", "PPOConfig", "TD3Config", "TeacherSchema",
+    "TrainConfig", "apply_overrides", "dump", "field_docs", "from_dict", "load", "migrate", "option", "read",
+    "register_teacher", "teacher_schema", "to_dict",
 ]

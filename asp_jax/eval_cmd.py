@@ -27,7 +27,8 @@ def _env_variants(cfg) -> list[tuple[str, object]]:
     """(sampler label, env) for each goal sampler the env has."""
     if cfg.env.name == "ur3e":
         return [(s, make_from_config(dataclasses.replace(cfg.env, goal_sampler=s))) for s in ("spherical", "uniform")]
-    return [("uniform", make_from_config(cfg.env))]
+    env = make_from_config(cfg.env)
+    return [("fixed" if hasattr(env, "evaluation_goals") else "uniform", env)]  # the maze's fixed set
 
 
 def evaluate_run(run_dir, goals: int = 20) -> dict:
@@ -50,7 +51,8 @@ def evaluate_run(run_dir, goals: int = 20) -> dict:
                 rows.append({"seed": int(seed), "goals": label, "init": init, "n": goals,
                              "success": float(out["success"][i]), "time_to_goal": float(out["time_to_goal"][i]),
                              "final_distance": float(out["final_distance"][i]),
-                             "action_change": float(out["action_change"][i])})
+                             "action_change": float(out["action_change"][i])}
+                            | {k: float(v[i]) for k, v in out["env"].items()})  # the env's own (per subspace)
     # The trainer's last evaluation, on the same goals (eval_key of the last evaluation index).
     last = jax.jit(jax.vmap(lambda bob, s, idx: run_one(prog.env, bob, eval_key(s, idx), cfg.train.eval_goals,
                                                          "home")))
@@ -102,6 +104,10 @@ def main(run_dirs, episodes: int = 20, out_json=None) -> dict:
                   f"{r['time_to_goal']:.1f}", f"{r['final_distance']:.3f}", f"{r['action_change']:.3f}")
     console = Console()
     console.print(t)
+    for r in res["rows"]:
+        extra = {k: v for k, v in r.items() if k.startswith("success_")}
+        if extra:
+            console.print(f"seed {r['seed']} from {r['init']}: " + ", ".join(f"{k} {v:.2f}" for k, v in extra.items()))
     for m in res.get("summary", []):
         console.print(f"{m['goals']} goals from {m['init']}: success {m['success_mean']:.2f} ± {m['success_std']:.2f} "
                       f"over {m['seeds']} seeds")

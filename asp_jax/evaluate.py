@@ -32,9 +32,13 @@ def evaluate_bob(
     between consecutive actions of one episode, in policy units ([-1, 1] per dimension, so at most
     ``2 sqrt(action_dim)``): how shaky Bob's motion is (thesis §7.3.2 on BC). NaN if no episode took two
     steps. An env with ``eval_metrics(goals [N, goal_dim], success [N]) -> {name: scalar}`` adds its own
-    (e.g. success on a harder part of the goal space), written to metrics.csv as ``eval_<name>``."""
+    (e.g. success on a harder part of the goal space), written to metrics.csv as ``eval_<name>``; one with
+    ``evaluation_goals(n) -> [n, goal_dim]`` is evaluated on those goals instead of random target goals."""
     k_goal, k_init, k_reset = jax.random.split(key, 3)
-    goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, n_goals))
+    if hasattr(env, "evaluation_goals"):  # the task's fixed evaluation set (the maze's, stratified by subspace)
+        goals = env.evaluation_goals(n_goals)
+    else:
+        goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, n_goals))
     if init == "home":
         inits = jnp.broadcast_to(env.home_init(), (n_goals, env.init_dim))
     elif init == "random":

@@ -7,6 +7,8 @@
   two cannot drift apart. ``tests/test_gym.py`` checks that both give the same trajectory (MuJoCo C
   computes in float64, MJX in float32; the measured gap and the tolerance are stated there).
 - :class:`PointMassEnv`: the point mass of :mod:`asp_jax.envs.pointmass` in numpy (N = 1 or 2).
+- :class:`PointMazeEnv`: the U-maze of :mod:`asp_jax.envs.maze`, on the same task definition
+  (:mod:`asp_jax.envs.maze_task`: walls, moves, goal sampling, the fixed evaluation goals).
 
 GoalEnv API (as ``gymnasium_robotics.core.GoalEnv``; Gymnasium 1.x no longer ships that class):
 dict observation ``observation`` / ``achieved_goal`` / ``desired_goal``; ``compute_reward(achieved,
@@ -23,8 +25,8 @@ ends the episode. ``info["is_success"]`` is never True on such a step.
 
 Registered ids (``import asp_jax.gym``): ``asp_jax/UR3eReach-v0`` (sparse), ``asp_jax/UR3eReachDense-v0``,
 ``asp_jax/UR3eReachRandomInit-v0`` (sparse, random initial joint angles), ``asp_jax/PointMass1D-v0``,
-``asp_jax/PointMass2D-v0``. UR3e episodes last at most 150 decisions (15 s; the thesis's Bob limit is
-150 or 200, Table 7.1), point mass episodes 100.
+``asp_jax/PointMass2D-v0``, ``asp_jax/PointMaze-v0``. UR3e episodes last at most 150 decisions (15 s; the
+thesis's Bob limit is 150 or 200, Table 7.1), point mass episodes 100, maze episodes 200.
 """
 
 from __future__ import annotations
@@ -34,10 +36,12 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
+from asp_jax.envs import maze_task
 from asp_jax.envs.ur3e import task
 
 UR3E_MAX_EPISODE_STEPS = 150
 POINTMASS_MAX_EPISODE_STEPS = 100
+MAZE_MAX_EPISODE_STEPS = 200
 POINTMASS_BOUND = 1.5  # as asp_jax.envs.pointmass (not imported: that module pulls in brax)
 POINTMASS_MAX_ACTION = 0.05
 
@@ -54,6 +58,15 @@ class GoalEnv(gymnasium.Env):
             self.GOAL_KEYS
         ):
             raise gymnasium.error.Error(f"GoalEnv needs a Dict observation space with keys {self.GOAL_KEYS}")
+
+    def _reset_options(self, seed: int | None, options: dict | None) -> tuple:
+        """``reset``'s start: seeds the env, refuses unknown options; (init, goal) with the env's ``init``."""
+        GoalEnv.reset(self, seed=seed)
+        options = dict(options or {})
+        unknown = set(options) - {"init", "goal"}
+        if unknown:
+            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: 'init', 'goal'")
+        return options.get("init", self.init), options.get("goal")
 
     def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray:
         raise NotImplementedError
@@ -116,12 +129,7 @@ class UR3eReachEnv(GoalEnv):
 
     # -- Gymnasium API ------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = set(options) - {"init", "goal"}
-        if unknown:
-            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: 'init', 'goal'")
-        init = options.get("init", self.init)
+        init, goal = self._reset_options(seed, options)
         if isinstance(init, str):
             if init not in task.INITS:
                 raise ValueError(f"options['init'] must be one of {task.INITS} or a ({task.INIT_DIM},) vector")
@@ -129,7 +137,6 @@ class UR3eReachEnv(GoalEnv):
         init = _vector_option(init, task.INIT_DIM, "init")
         # Non-finite entries go to home, the rest is clipped to the ranges (as the MJX env does).
         init = task.clip_init(np.where(np.isfinite(init), init, 0.0)).astype(np.float32)
-        goal = options.get("goal")
         self._goal = self.sample_goal() if goal is None else _vector_option(goal, task.GOAL_DIM, "goal")
         d = self.data
         mujoco.mj_resetData(self.model, d)
@@ -218,12 +225,7 @@ class PointMassEnv(GoalEnv):
         )
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        options = dict(options or {})
-        unknown = set(options) - {"init", "goal"}
-        if unknown:
-            raise ValueError(f"unknown reset options {sorted(unknown)}; allowed: 'init', 'goal'")
-        init = options.get("init", self.init)
+        init, goal = self._reset_options(seed, options)
         if isinstance(init, str):
             if init not in ("home", "origin", "random"):
                 raise ValueError(f"options['init'] must be 'home', 'random' or a ({self.dim},) vector")
@@ -231,7 +233,6 @@ class PointMassEnv(GoalEnv):
         init = _vector_option(init, self.dim, "init")
         self._pos = np.clip(np.where(np.isfinite(init), init, 0.0), -POINTMASS_BOUND, POINTMASS_BOUND)
         self._pos = self._pos.astype(np.float32)
-        goal = options.get("goal")
         self._goal = self._uniform() if goal is None else _vector_option(goal, self.dim, "goal")
         return self._dict_obs(), self._info(False, False)
 
@@ -262,6 +263,60 @@ class PointMassEnv(GoalEnv):
                 "distance": float(np.linalg.norm(self._pos - self._goal))}
 
 
+class PointMazeEnv(GoalEnv):
+    """The point-mass U-maze (``asp_jax.envs.maze``) in numpy: ``maze_task.move``, goals and random initial
+    states uniform over the free area, success within ``success_radius`` (terminates), reward 1 if reached."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, init: str = "home", success_radius: float = maze_task.SUCCESS_RADIUS):
+        if init not in ("home", "random"):
+            raise ValueError(f"maze init must be 'home' or 'random', got {init!r}")
+        if not success_radius > 0:
+            raise ValueError(f"maze success_radius must be > 0, got {success_radius!r}")
+        self.init, self.success_radius = init, float(success_radius)
+        self._pos = maze_task.HOME.copy()
+        self._goal = maze_task.HOME.copy()
+        self.action_space = _box(2, -1.0, 1.0)
+        b = maze_task.BOUND
+        self.observation_space = spaces.Dict(
+            {"observation": _box(2, -b, b), "achieved_goal": _box(2, -b, b), "desired_goal": _box(2, -b, b)})
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        init, goal = self._reset_options(seed, options)
+        if isinstance(init, str):
+            if init not in ("home", "random"):
+                raise ValueError("options['init'] must be 'home', 'random' or a (2,) vector")
+            init = self._free() if init == "random" else maze_task.HOME.copy()
+        self._pos = _vector_option(init, 2, "init").astype(np.float32)
+        self._goal = self._free() if goal is None else _vector_option(goal, 2, "goal")
+        return self._dict_obs(), self._info(False, False)
+
+    def step(self, action):
+        action, nan = _check_action(action, 2)
+        self._pos = maze_task.move(self._pos, np.asarray(action, np.float32))
+        success = bool(self.compute_terminated(self._pos, self._goal, None)) and not nan
+        reward = 0.0 if nan else float(self.compute_reward(self._pos, self._goal, None))
+        return self._dict_obs(), reward, success or nan, False, self._info(success, nan)
+
+    def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray:
+        return self.compute_terminated(achieved_goal, desired_goal, info).astype(np.float32)
+
+    def compute_terminated(self, achieved_goal, desired_goal, info) -> np.ndarray:
+        return maze_task.is_success(np.asarray(achieved_goal, np.float32), np.asarray(desired_goal, np.float32),
+                                    self.success_radius)
+
+    def _free(self) -> np.ndarray:
+        return maze_task.from_unit(self.np_random.random(3))
+
+    def _dict_obs(self) -> dict:
+        return {"observation": self._pos.copy(), "achieved_goal": self._pos.copy(), "desired_goal": self._goal.copy()}
+
+    def _info(self, success: bool, nan: bool) -> dict:
+        return {"is_success": bool(success), "nan": bool(nan), "hard_goal": bool(maze_task.is_hard(self._goal)),
+                "distance": float(np.linalg.norm(self._pos - self._goal))}
+
+
 ENV_IDS = {
     "asp_jax/UR3eReach-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "sparse"}, UR3E_MAX_EPISODE_STEPS),
     "asp_jax/UR3eReachDense-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "dense"}, UR3E_MAX_EPISODE_STEPS),
@@ -269,6 +324,7 @@ ENV_IDS = {
                                        UR3E_MAX_EPISODE_STEPS),
     "asp_jax/PointMass1D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 1}, POINTMASS_MAX_EPISODE_STEPS),
     "asp_jax/PointMass2D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 2}, POINTMASS_MAX_EPISODE_STEPS),
+    "asp_jax/PointMaze-v0": ("asp_jax.gym:PointMazeEnv", {}, MAZE_MAX_EPISODE_STEPS),
 }
 
 
@@ -281,5 +337,5 @@ def register_envs() -> None:
 
 register_envs()
 
-__all__ = ["ENV_IDS", "GoalEnv", "PointMassEnv", "UR3eReachEnv", "register_envs"]
+__all__ = ["ENV_IDS", "GoalEnv", "PointMassEnv", "PointMazeEnv", "UR3eReachEnv", "register_envs"]
 

@@ -15,7 +15,7 @@ every later row of its episode in the buffer too (rows are overwritten oldest fi
 ``final`` never read an overwritten row; ``episode`` may, for the oldest episode only.
 
 The HER teacher (``asp_jax.curricula.her``) is random goals with every minibatch relabelled here;
-``curriculum.hindsight`` relabels the minibatches of the other teachers the same way
+``curriculum.hindsight`` relabels (with ``curriculum.her``) the minibatches of the other teachers the same way
 (``curricula.base.Teacher.minibatch``).
 """
 
@@ -69,9 +69,9 @@ def relabel_batch(env, tr: dict, goal: jax.Array, terminal: str = "success") -> 
     return tr | {"goal": goal, "reward": env.compute_reward(tr["achieved_next"], goal), "terminal": done}
 
 
-def minibatch(cur, env, buffer, idx: jax.Array, key: jax.Array) -> dict:
-    """Rows ``idx`` of Bob's replay for one update, relabelled with the curriculum config ``cur``'s
-    ``her_k``, ``her_strategy`` and ``her_terminal``."""
-    if cur.her_k > 0:
-        return relabelled(env, buffer, idx, key, cur.her_k, cur.her_strategy, cur.her_terminal)
+def minibatch(her, env, buffer, idx: jax.Array, key: jax.Array) -> dict:
+    """Rows ``idx`` of Bob's replay for one update, relabelled with the ``curriculum.her`` config ``her``'s
+    ``k``, ``strategy`` and ``terminal``."""
+    if her.k > 0:
+        return relabelled(env, buffer, idx, key, her.k, her.strategy, her.terminal)
     return replay.gather(buffer, idx)

@@ -101,7 +101,7 @@ def check_memory(capacity: int, example: Any, seeds: int = 1, fraction: float = 
         more = f" + {_gib(extra)} of sum tree and demonstration buffer" if extra else ""
         raise BufferTooLarge(
             f"replay buffer needs {_gib(need)} ({capacity} transitions x {seeds} seeds x {per_row} bytes{more}) "
-            f"but only {_gib(avail)} of RAM is available; lower td3.buffer_size, curriculum.demo_buffer_size "
+            f"but only {_gib(avail)} of RAM is available; lower td3.buffer_size, curriculum.asp.demo_buffer_size "
             "or train.seeds"
         )
     return need

@@ -4,10 +4,13 @@ The registry (``docs/results.yaml``) lists every reported experiment: its config
 under ``docs/data/`` (the pieces of one config's seeds combine, as in ``asp-jax plot``), the episode at
 which it is compared, its seeds, its loop and the thesis's reading (a number where the thesis's figure
 gives one, with its section). Its tables name experiments as rows and, optionally, pairs to compare.
+An entry compares evaluation success unless it names another ``column`` of metrics.csv, and with
+``last: N`` each seed's mean over its last N evaluations up to its episode; a table with ``thesis: false``
+(rows beyond the thesis) leaves out the thesis, reading and verdict columns.
 
 ``asp-jax report`` writes each table between the markers ``<!-- report:NAME -->`` and ``<!-- /report:NAME
 -->`` of RESULTS.md, or of the file the table names (``file: README.md``); the text around them is the
-author's. Each row gives the evaluation success at the
+author's. Each row gives its column (evaluation success unless it names another) at the
 compared episode: mean, BCa bootstrap 95 % CI over seeds, per-seed values, interquartile mean
 (``asp_jax.stats``); the verdict against a numeric thesis reading is "within noise" where the CI holds it,
 else "above" or "below" it; a table's pairs get exact permutation tests with Holm's correction over the
@@ -33,7 +36,8 @@ ROOT = Path(".")  # paths in the registry are relative to the checkout, where th
 REGISTRY = ROOT / "docs" / "results.yaml"
 RESULTS = ROOT / "docs" / "RESULTS.md"
 ENTRY_FIELDS = {"figure", "label", "config", "data", "episode", "seeds", "loop", "thesis", "covers", "verdict",
-                "note"}
+                "note", "column", "last"}
+COLUMN = "eval_success"  # what a row gives unless its entry names another metrics.csv column
 
 
 @dataclass(frozen=True)
@@ -50,6 +54,8 @@ class Entry:
     covers: tuple[str, ...] = ()
     verdict: str = ""  # for a reading without a number
     note: str = ""
+    column: str = COLUMN  # the metrics.csv column compared
+    last: int = 1  # each seed's mean over its last `last` evaluations up to `episode` (1: the value at `episode`)
 
 
 @dataclass(frozen=True)
@@ -90,12 +96,17 @@ def load(path: Path = REGISTRY) -> Registry:
             _fail(path, f"experiment {eid!r}: thesis.value = {thesis['value']!r}: expected a number")
         if "value" not in thesis and not e.get("verdict"):
             _fail(path, f"experiment {eid!r}: without a numeric thesis.value it needs a 'verdict'")
+        column, last = str(e.get("column", COLUMN)), e.get("last", 1)
+        if column not in plots.table_columns():
+            _fail(path, f"experiment {eid!r}: column {column!r} is not a metrics.csv column")
+        if not isinstance(last, int) or isinstance(last, bool) or last < 1:
+            _fail(path, f"experiment {eid!r}: last = {last!r}: expected a whole number of evaluations, at least 1")
         data_dirs = e["data"] if isinstance(e["data"], list) else [e["data"]]
         exps[str(eid)] = Entry(id=str(eid), figure=str(e["figure"]), label=str(e["label"]), config=str(e["config"]),
                                data=tuple(str(d) for d in data_dirs), episode=int(e["episode"]),
                                seeds=int(e["seeds"]), loop=str(e.get("loop", "–")), thesis=dict(thesis),
                                covers=tuple(str(c) for c in e.get("covers", ())), verdict=str(e.get("verdict", "")),
-                               note=str(e.get("note", "")))
+                               note=str(e.get("note", "")), column=column, last=last)
     tables = data.get("tables") or {}
     for name, t in tables.items():
         for rid in (t or {}).get("rows", []):
@@ -113,17 +124,23 @@ def load(path: Path = REGISTRY) -> Registry:
 
 
 def values(entry: Entry, root: Path = ROOT) -> np.ndarray:
-    """The per-seed evaluation success at the entry's episode, from its data directories (combined)."""
+    """The per-seed value of the entry's column (evaluation success unless it names another) at its episode,
+    from its data directories (combined); with ``last`` = N > 1 each seed's mean over the last N evaluations
+    up to that episode. NaN for a seed without the episode (or one of the N)."""
     dirs = [root / d for d in entry.data]
     for d in dirs:
         if not (d / "metrics.csv").is_file():
             raise UserError(f"{entry.id}: {d} has no metrics.csv")
-    rows = plots.summary_table(dirs, (entry.episode,))  # one row per run: seed pieces of one config combine
-    if len(rows) != 1:
+    runs = plots.load_runs(dirs)  # one run per config: seed pieces of one config combine
+    if len(runs) != 1:
         raise UserError(f"{entry.id}: its data directories are not the seed pieces of one config "
                         f"({', '.join(entry.data)})")
-    row = rows[0]
-    return np.array([np.nan if v is None else v for v in row["at"][entry.episode]["values"]], np.float64)
+    r = runs[0]
+    t = r.table.get(entry.column, np.full((r.n_seeds, len(r.episodes)), np.nan))
+    evaluated = np.flatnonzero(np.isfinite(t).any(axis=0) & (r.episodes <= entry.episode))[-entry.last:]
+    if len(evaluated) < entry.last or r.episodes[evaluated[-1]] != entry.episode:
+        return np.full(r.n_seeds, np.nan)
+    return t[:, evaluated].mean(axis=1)  # NaN where a seed lacks one of them
 
 
 def problems(entry: Entry, vals: np.ndarray) -> list[str]:
@@ -157,31 +174,44 @@ def _cell(vals: np.ndarray, per_seed: bool = True) -> str:
     return f"{s['mean']:.2f} [{lo:.2f}, {hi:.2f}]{seeds}"
 
 
+def _when(e: Entry, metric: bool) -> str:
+    """The episode cell: the episode, or the evaluations averaged; with ``metric`` the column's name too."""
+    s = f"{e.episode:,}" if e.last == 1 else f"last {e.last} to {e.episode:,}"
+    return f"{s}, {e.column.replace('_', ' ')}" if metric else s
+
+
 def render_table(reg: Registry, name: str, vals: dict[str, np.ndarray]) -> str:
-    """One table's Markdown: a row per experiment, then its comparisons."""
+    """One table's Markdown: a row per experiment, then its comparisons. A table with ``thesis: false``
+    (rows beyond the thesis) has no thesis, reading or verdict columns; where its rows compare different
+    columns of metrics.csv, each episode cell names its row's."""
     t = reg.tables[name]
     lines = []
     if t.get("title"):
         lines += [str(t["title"]), ""]
     brief = bool(t.get("brief"))  # the README's: no per-seed values, IQM, loop or data
-    head = (["thesis", "experiment", "thesis's reading", "asp_jax: eval success, mean [BCa 95 % CI]", "episode",
-             "verdict"] if brief else
-            ["thesis", "experiment", "thesis's reading", "asp_jax: eval success, mean [BCa 95 % CI] (per seed)",
-             "IQM", "episode", "loop", "verdict", "data"])
+    thesis = t.get("thesis", True) is not False
+    rows = [reg.experiments[rid] for rid in t.get("rows", [])]
+    mixed = any(e.column != COLUMN for e in rows)
+    what = "mean [BCa 95 % CI]" if mixed else "eval success, mean [BCa 95 % CI]"
+    head = (["thesis", "experiment", "thesis's reading", f"asp_jax: {what}", "episode", "verdict"] if brief else
+            (["thesis", "experiment", "thesis's reading"] if thesis else ["experiment"])
+            + [f"asp_jax: {what} (per seed)", "IQM", "episode", "loop"] + (["verdict"] if thesis else []) + ["data"])
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for rid in t.get("rows", []):
-        e, v = reg.experiments[rid], vals[rid]
+    for e in rows:
+        v = vals[e.id]
         s = stats.summary(stats.finite(v))
         reading = str(e.thesis.get("reading", "–"))
         if e.thesis.get("section"):
             reading += f" ({e.thesis['section']})"
         if brief:
-            lines.append("| " + " | ".join([e.figure, e.label, reading, _cell(v, per_seed=False), f"{e.episode:,}",
+            lines.append("| " + " | ".join([e.figure, e.label, reading, _cell(v, per_seed=False), _when(e, mixed),
                                             verdict(e, s["ci"])]) + " |")
             continue
         data = ", ".join(f"`{Path(d).name}`" for d in e.data)
-        lines.append("| " + " | ".join([e.figure, e.label, reading, _cell(v), f"{stats.iqm(v):.2f}",
-                                        f"{e.episode:,}", e.loop, verdict(e, s["ci"]), data]) + " |")
+        cells = (([e.figure, e.label, reading] if thesis else [e.label])
+                 + [_cell(v), f"{stats.iqm(v):.2f}", _when(e, mixed), e.loop]
+                 + ([verdict(e, s["ci"])] if thesis else []) + [data])
+        lines.append("| " + " | ".join(cells) + " |")
     pairs = t.get("compare") or []
     if pairs:
         res = stats.compare([(reg.experiments[a].label, vals[a], reg.experiments[b].label, vals[b])

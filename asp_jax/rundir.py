@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from asp_jax import checkpoint, curricula
+from asp_jax import checkpoint, curricula, envs
 from asp_jax import config as C
 from asp_jax.errors import RunError, RunFileError, UserError
 from asp_jax.files import atomic_save_npz, atomic_write_json, atomic_write_text, read_text
@@ -47,8 +47,10 @@ ITER_COLUMNS = ("train_success", "bob_ep_len", "td3_critic_loss", "td3_actor_los
 
 
 def known_columns() -> list[str]:
-    """Bob's columns and every registered teacher's: what a reader of any run may find."""
-    return list(dict.fromkeys(METRIC_COLUMNS + list(curricula.metric_columns())))
+    """Bob's columns, every registered teacher's and the evaluation columns registered envs declare
+    (``eval_columns``: the names of their ``eval_metrics``): what a reader of any run may find."""
+    env_cols = [f"eval_{c}" for c in envs.eval_columns()]
+    return list(dict.fromkeys(METRIC_COLUMNS + list(curricula.metric_columns()) + env_cols))
 
 
 def table_columns() -> tuple[str, ...]:
@@ -68,7 +70,7 @@ def read_config(run_dir: Path, overrides: dict | None = None) -> C.Config:
     path = Path(run_dir) / "config.yaml"
     if not path.is_file():
         raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
-    cfg = C.load(path, overrides)
+    cfg = C.load(path, overrides, old_layout=True)  # a run of before issue 38's config sections still reads
     if cfg.curriculum.name == "none":
         raise RunError(f"{run_dir}: {SINGLE_TASK}")
     return cfg
@@ -81,7 +83,7 @@ def read_config_dict(run_dir: Path) -> dict:
     if not path.is_file():
         return {}
     try:
-        return C.to_dict(C.load(path))
+        return C.to_dict(C.load(path, old_layout=True))
     except UserError as err:
         try:
             data = yaml.safe_load(path.read_bytes().decode())
@@ -337,9 +339,10 @@ def _layout_check(layout: int):
 
 def _with_defaults(saved: dict) -> dict:
     """A checkpoint's config with the defaults of fields added since (so e.g. ``train.seed_ids``, added
-    later, does not make older runs refuse to resume); a config that no longer loads stays as saved."""
+    later, does not make older runs refuse to resume) and in today's layout (``config.migrate``); a config
+    that no longer loads stays as saved."""
     try:
-        return C.to_dict(C.from_dict(saved, source="<checkpoint>"))
+        return C.to_dict(C.from_dict(C.migrate(saved)[0], source="<checkpoint>"))
     except C.ConfigError:
         return saved
 

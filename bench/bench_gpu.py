@@ -80,7 +80,7 @@ QUICK_CONFIG = {
     "env": {"name": "pointmass", "dim": 1},
     "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
             "train_freq_unit": "episode", "expl_noise": 0.2},
-    "curriculum": {"name": "her", "her_strategy": "future", "her_k": 4},
+    "curriculum": {"name": "her", "her": {"strategy": "future", "k": 4}},
     "train": {"episodes": 16, "num_envs": 4, "eval_every": 8, "eval_goals": 5, "seeds": 2},
 }
 QUICK = {

@@ -137,7 +137,7 @@ def asp_config(seeds: int, num_envs: int, seed: int = 0) -> dict:
     return {
         "name": f"bench_her_s{seeds}",
         "env": {"name": "ur3e", "reward": "sparse", "init": "home", "goal_sampler": "spherical"},
-        "curriculum": {"name": "her", "her_strategy": "future", "her_k": 4},
+        "curriculum": {"name": "her", "her": {"strategy": "future", "k": 4}},
         "td3": {"algo": "td3", "actor_lr": 1e-3, "critic_lr": 1e-3, "expl_noise": 0.4, "batch_size": 64,
                 "buffer_size": 1_000_000, "hidden": 256, "layers": 2, "max_steps": EP_LEN, "train_freq": 50,
                 "train_freq_unit": "episode"},

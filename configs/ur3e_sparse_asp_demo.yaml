@@ -10,6 +10,8 @@ ppo: {lr: 0.001, clip_eps: 0.2, max_grad_norm: 0.5, epochs: 10, gamma: 0.99, gae
 td3: {actor_lr: 0.000745, critic_lr: 0.001, expl_noise: 0.380, batch_size: 64, buffer_size: 1000000, gamma: 0.99,
       policy_delay: 2, target_noise: 0.2, target_noise_clip: 0.5, hidden: 128, max_steps: 200,
       train_freq: 95, train_freq_unit: episode, uniform_target_noise: true, bc_coef: 1.0, q_filter: true}
-curriculum: {name: asp, alice_reward: time, random_init: true, demo_buffer: true, demo_buffer_size: 200000,
-             demo_batch: 8, alice_updates: episode, stop_step: dropped}
+curriculum:
+  name: asp
+  asp: {alice_reward: time, random_init: true, demo_buffer: true, demo_buffer_size: 200000, demo_batch: 8,
+    alice_updates: episode, stop_step: dropped}
 train: {episodes: 10000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}

@@ -10,5 +10,7 @@ td3: {actor_lr: 0.000667, critic_lr: 0.001, expl_noise: 0.350, batch_size: 64, b
       policy_delay: 2, target_noise: 0.2, target_noise_clip: 0.5, hidden: 128, max_steps: 150,
       train_freq: 75, train_freq_unit: episode, uniform_target_noise: true,
       per_alpha: 0.6, per_beta: 0.4, per_recent: 0.25, per_recent_window: 20000}
-curriculum: {name: asp, alice_reward: time, random_init: true, alice_updates: episode, stop_step: dropped}
+curriculum:
+  name: asp
+  asp: {alice_reward: time, random_init: true, alice_updates: episode, stop_step: dropped}
 train: {episodes: 10000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}

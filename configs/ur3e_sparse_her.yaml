@@ -8,6 +8,8 @@ td3: {actor_lr: 0.001, critic_lr: 0.001, expl_noise: 0.4, batch_size: 64, buffer
       train_freq: 50, train_freq_unit: episode}
 # HER as the thesis's Stable Baselines buffer: a relabelled transition keeps its stored termination (issue 18).
 # The runs published before 2026-12-17 (docs/data/ur3e_sparse_her, the race's asp_jax thesis rows) ran with
-# --set curriculum.her_terminal=success (terminal where the relabelled goal is reached).
-curriculum: {name: her, her_strategy: future, her_k: 4, her_terminal: stored}
+# --set curriculum.her.terminal=success (terminal where the relabelled goal is reached).
+curriculum:
+  name: her
+  her: {strategy: future, k: 4, terminal: stored}
 train: {episodes: 10000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}

@@ -9,5 +9,7 @@ env: {name: ur3e, reward: sparse, init: random, goal_sampler: spherical}
 td3: {actor_lr: 0.001, critic_lr: 0.001, expl_noise: 0.4, batch_size: 64, buffer_size: 1000000, gamma: 0.95,
       policy_delay: 2, target_noise: 0.2, target_noise_clip: 0.5, hidden: 128, max_steps: 200,
       train_freq: 50, train_freq_unit: episode}
-curriculum: {name: her, her_strategy: future, her_k: 4}
+curriculum:
+  name: her
+  her: {strategy: future, k: 4}
 train: {episodes: 3000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20, checkpoint_every: 0}

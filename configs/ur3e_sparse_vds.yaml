@@ -6,5 +6,7 @@ env: {name: ur3e, reward: sparse, init: random, goal_sampler: spherical}
 td3: {actor_lr: 0.000740, critic_lr: 0.001, expl_noise: 0.280, batch_size: 32, buffer_size: 1000000, gamma: 0.99,
       policy_delay: 2, target_noise: 0.2, target_noise_clip: 0.5, hidden: 512, max_steps: 250,
       train_freq: 76, train_freq_unit: episode, uniform_target_noise: true}
-curriculum: {name: vds, vds_candidates: 64}
+curriculum:
+  name: vds
+  vds: {candidates: 64}
 train: {episodes: 10000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 20}

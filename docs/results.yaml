@@ -4,10 +4,14 @@
 #
 # An experiment: figure (the thesis's), label, config, data (directories under docs/data; seed pieces of
 # one config combine), episode (compared there), seeds, loop (faithful: the thesis's one PPO update per
-# episode and its STOP step, issue 18; vectorised: one update per iteration; "–": no Alice), thesis
-# (reading, section, and value where the thesis's text gives a number: the verdict is then computed from
-# the CI), verdict (where there is no number; it may only describe the row, a comparison goes in a
-# table's compare list), covers (required ids it answers besides its own).
+# episode and its STOP step, issue 18; vectorised: one update per iteration and the other three
+# pre-issue-18 choices; "per iteration": faithful but for Alice's update per iteration; "–": no Alice),
+# thesis (reading, section, and value where the thesis's text gives a number: the verdict is then computed
+# from the CI), verdict (where there is no number; it may only describe the row, a comparison goes in a
+# table's compare list), covers (required ids it answers besides its own), column (a metrics.csv column
+# other than eval_success), last (each seed's mean over its last N evaluations up to the episode).
+# A table: title, rows, compare (pairs, Holm-corrected over the table), thesis: false (rows beyond the
+# thesis: no thesis, reading or verdict columns), file (another file than RESULTS.md), brief (the README's).
 
 required: [fig6.2, fig6.4, fig6.7, fig6.9, fig7.1, fig7.4, fig7.6, fig7.8]
 dropped:
@@ -20,8 +24,9 @@ tables:
            fig7.1_dense_random, fig7.1_dense_asp, fig7.1_dense_asp_bc, fig7.4_random, fig7.4_asp, fig7.4_asp_bc,
            fig7.6_window, fig7.6_window_randgoal, fig7.8_her]
     compare:
-      - [fig6.4_two_alices, fig6.4_default]
+      - [fig6.4_two_alices, fig6.9_asp]
       - [fig6.7_random_init, fig6.7_random_goals]
+      - [fig6.7_random_init, fig6.4_default]
       - [fig6.9_bc, fig6.9_asp]
       - [fig7.1_dense_asp, fig7.1_dense_random]
       - [fig7.1_dense_asp_bc, fig7.1_dense_asp]
@@ -37,6 +42,92 @@ tables:
     rows: [fig7.8_her, fig7.4_asp, fig7.4_asp_bc, fig7.6_window, fig7.4_random, fig7.1_dense_random,
            fig6.7_random_init, fig6.7_random_goals]
 
+  pm_teachers:
+    title: "2-D point mass from the fixed start, the updated Bob for every row (issue 20): goal teachers, 5 seeds, 4,000 episodes"
+    thesis: false
+    rows: [fig6.9_asp, pm_random, pm_her, pm_vds, pm_mega]
+    compare:
+      - [pm_vds, fig6.9_asp]
+      - [pm_mega, fig6.9_asp]
+      - [pm_vds, pm_random]
+      - [pm_mega, pm_random]
+      - [pm_her, pm_random]
+
+  pm_proposals:
+    title: "2-D point mass from the fixed start, the updated Bob (issue 20): the thesis's proposals on ASP, 5 seeds, 4,000 episodes"
+    thesis: false
+    rows: [fig6.9_asp, pm_per, pm_stop_head, pm_demo, fig6.9_bc, fig6.4_two_alices, pm_svpg]
+    compare:
+      - [pm_per, fig6.9_asp]
+      - [pm_stop_head, fig6.9_asp]
+      - [pm_demo, fig6.9_asp]
+      - [pm_svpg, fig6.4_two_alices]
+
+  dense:
+    title: "UR3e dense (Fig. 7.1): early learning and the last 5 evaluations, 5 seeds"
+    rows: [dense_random_1000, dense_asp_1000, dense_random_last5, dense_asp_last5, dense_asp_bc_last5]
+    compare:
+      - [dense_asp_1000, dense_random_1000]
+      - [dense_asp_last5, dense_random_last5]
+      - [dense_asp_bc_last5, dense_asp_last5]
+      - [dense_asp_bc_last5, dense_random_last5]
+
+  ur3e_lengths:
+    title: "UR3e sparse: the faithful and the vectorised loop at 4,000 episodes, HER's training success, and the runs that went on"
+    rows: [fig7.4_asp, ur3e_asp_vec, ur3e_asp_vec_10000, fig7.4_asp_bc, ur3e_asp_bc_10000, ur3e_asp_bc_vec,
+           ur3e_asp_bc_vec_5800, fig7.8_her, ur3e_her_train, ur3e_her_10000]
+    compare:
+      - [ur3e_asp_vec, fig7.4_asp]
+      - [ur3e_asp_bc_vec, fig7.4_asp_bc]
+
+  ur3e_early:
+    title: "UR3e sparse: ASP + BC against ASP at 2,000 episodes (the thesis: BC \"slightly increases the initial learning speed\"), 5 seeds"
+    rows: [ur3e_asp_2000, ur3e_asp_bc_2000, ur3e_asp_vec_2000, ur3e_asp_bc_vec_2000]
+    compare:
+      - [ur3e_asp_bc_2000, ur3e_asp_2000]
+      - [ur3e_asp_bc_vec_2000, ur3e_asp_vec_2000]
+
+  ur3e_one_factor:
+    title: "UR3e sparse, plain ASP (Table B.5): the faithful loop with one of its four choices switched back, 5 seeds, 4,000 episodes"
+    thesis: false
+    rows: [fig7.4_asp, ur3e_sepnets, ur3e_iteration, ur3e_gaussnoise, ur3e_stoprecorded, ur3e_asp_vec]
+    compare:
+      - [ur3e_sepnets, fig7.4_asp]
+      - [ur3e_iteration, fig7.4_asp]
+      - [ur3e_gaussnoise, fig7.4_asp]
+      - [ur3e_stoprecorded, fig7.4_asp]
+
+  ur3e_teachers:
+    title: "UR3e sparse, Table B.5's Bob for every row but the last (Table 7.2's HER) (issue 20): goal teachers, 5 seeds, 4,000 episodes"
+    thesis: false
+    rows: [fig7.4_asp, ur3e_random_b5, ur3e_vds, ur3e_mega, ur3e_mega_target, ur3e_her_b5, ur3e_mega_her, fig7.8_her]
+    compare:
+      - [ur3e_random_b5, fig7.4_asp]
+      - [ur3e_vds, ur3e_random_b5]
+      - [ur3e_mega, ur3e_random_b5]
+      - [ur3e_her_b5, ur3e_random_b5]
+      - [ur3e_mega_her, ur3e_her_b5]
+      - [fig7.8_her, ur3e_her_b5]
+
+  ur3e_proposals:
+    title: "UR3e sparse, Table B.5's Bob (issue 20): the thesis's proposals and several Alices, 5 seeds, 4,000 episodes"
+    thesis: false
+    rows: [fig7.4_asp, ur3e_stophead, ur3e_per, ur3e_demo, ur3e_iteration, ur3e_svpg, ur3e_four_alices]
+    compare:
+      - [ur3e_stophead, fig7.4_asp]
+      - [ur3e_per, fig7.4_asp]
+      - [ur3e_demo, fig7.4_asp]
+      - [ur3e_svpg, ur3e_iteration]
+      - [ur3e_four_alices, ur3e_iteration]
+
+  her_fast:
+    title: "UR3e sparse HER: the fast recipe (issue 17, Bob [128, 128], γ 0.95) against Table 7.2's config, 5 seeds"
+    thesis: false
+    rows: [her_fast_1000, ur3e_her_1000, her_fast_3000, ur3e_her_3000]
+    compare:
+      - [her_fast_1000, ur3e_her_1000]
+      - [her_fast_3000, ur3e_her_3000]
+
 experiments:
   fig6.4_default:
     figure: "Fig. 6.4"
@@ -51,12 +142,12 @@ experiments:
     verdict: "low, as the thesis says"
   fig6.4_two_alices:
     figure: "Fig. 6.4"
-    label: "2-D point mass, two Alices taking turns"
-    config: configs/pointmass_2d_two_alices.yaml
+    label: "2-D point mass, two Alices taking turns (updated Bob)"
+    config: "configs/pointmass_2d_two_alices.yaml + curriculum.asp.alice_updates=iteration"
     data: [docs/data/pointmass_2d_two_alices_iteration]
     episode: 4000
     seeds: 5
-    loop: vectorised
+    loop: per iteration
     thesis: {reading: "did not increase performance", section: "§6.5.2"}
     verdict: "low, as the thesis says"
   fig6.7_random_init:
@@ -148,7 +239,7 @@ experiments:
     episode: 4000
     seeds: 5
     loop: faithful
-    thesis: {reading: "improves on random goals, not a good performance: ~0.2, a reading of the figure as described (no number in the text)", section: "§7.3.2", value: 0.2}
+    thesis: {reading: "improves on random goals, plateaus around 0.2", section: "§7.3.2; the number: the extended abstract", value: 0.2}
   fig7.4_asp_bc:
     figure: "Fig. 7.4"
     label: "UR3e sparse, ASP + BC"
@@ -157,7 +248,7 @@ experiments:
     episode: 4000
     seeds: 5
     loop: faithful
-    thesis: {reading: "~0.2, a reading of the figure as described (no number in the text)", section: "§7.3.2", value: 0.2}
+    thesis: {reading: "does not improve that asymptotic performance (~0.2)", section: "§7.3.2; the extended abstract", value: 0.2}
   fig7.6_window:
     figure: "Fig. 7.6"
     label: "UR3e sparse, ASP + dynamic windowing"
@@ -167,7 +258,7 @@ experiments:
     seeds: 5
     loop: faithful
     covers: [fig7.6]
-    thesis: {reading: "~0.4, a reading of the figure as described (no number in the text)", section: "§7.3.2", value: 0.4}
+    thesis: {reading: "increases it to about 0.4, then stagnates", section: "§7.3.2; the number: the extended abstract", value: 0.4}
   fig7.6_window_randgoal:
     figure: "Fig. 7.6, Table B.8"
     label: "UR3e sparse, windowing + a random goal every 4th episode"
@@ -187,4 +278,158 @@ experiments:
     episode: 4000
     seeds: 5
     covers: [fig7.8]
-    thesis: {reading: "stagnates around 0.8 (HER's training success, the thesis's metric for HER)", section: "§7.3.3", value: 0.8}
+    thesis: {reading: "stagnates around 0.8 (on its training episodes)", section: "§7.3.3", value: 0.8}
+
+  # -- beyond the thesis on the 2-D point mass (issue 20): configs/pointmass_2d_fixed_updated.yaml + one --set
+  pm_random: {figure: "–", label: "PM: random goals", config: "pointmass_2d_fixed_updated + curriculum.name=random",
+              data: [docs/data/pointmass_2d_updated_random], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  pm_her: {figure: "–", label: "PM: HER", config: "pointmass_2d_fixed_updated + curriculum.name=her",
+           data: [docs/data/pointmass_2d_updated_her], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  pm_vds: {figure: "–", label: "PM: VDS", config: "pointmass_2d_fixed_updated + curriculum.name=vds",
+           data: [docs/data/pointmass_2d_updated_vds], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  pm_mega: {figure: "–", label: "PM: MEGA (minimum density)", config: "pointmass_2d_fixed_updated + curriculum.name=mega",
+            data: [docs/data/pointmass_2d_updated_mega], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  pm_per: {figure: "–", label: "PM: ASP + PER with recency", config: "pointmass_2d_fixed_updated + td3.per_*",
+           data: [docs/data/pointmass_2d_updated_asp_per], episode: 4000, seeds: 5, loop: faithful,
+           verdict: "a proposal of the thesis (§7.4), not run there"}
+  pm_stop_head: {figure: "–", label: "PM: ASP + STOP head", config: "pointmass_2d_fixed_updated + curriculum.asp.stop=head",
+                 data: [docs/data/pointmass_2d_updated_asp_stop_head], episode: 4000, seeds: 5, loop: faithful,
+                 verdict: "a proposal of the thesis, not run there"}
+  pm_demo: {figure: "–", label: "PM: ASP + demonstration buffer, Q-filter",
+            config: "pointmass_2d_fixed_updated + curriculum.asp.demo_buffer, td3.bc_coef=1, td3.q_filter",
+            data: [docs/data/pointmass_2d_updated_asp_demo], episode: 4000, seeds: 5, loop: faithful,
+            verdict: "a proposal of the thesis, not run there"}
+  pm_svpg: {figure: "–", label: "PM: two Alices kept apart by SVPG", config: configs/pointmass_2d_svpg.yaml,
+            data: [docs/data/pointmass_2d_svpg], episode: 4000, seeds: 5, loop: per iteration,
+            verdict: "a proposal of the thesis, not run there"}
+
+  # -- UR3e dense (Fig. 7.1): early learning and the last 5 evaluations
+  dense_random_1000: {figure: "Fig. 7.1, Table B.1", label: "dense, random goals, at 1,000", config: configs/ur3e_dense_random.yaml,
+                      data: [docs/data/ur3e_dense_random_4000ep_seeds01, docs/data/ur3e_dense_random_4000ep_seeds234],
+                      episode: 1000, seeds: 5, thesis: {reading: "learns faster at first than ASP", section: "§7.2.2"},
+                      verdict: "see its comparison with ASP"}
+  dense_asp_1000: {figure: "Fig. 7.1, Table B.2", label: "dense, ASP, at 1,000", config: configs/ur3e_dense_asp.yaml,
+                   data: [docs/data/ur3e_dense_asp_4000ep_seeds01, docs/data/ur3e_dense_asp_4000ep_seeds234],
+                   episode: 1000, seeds: 5, loop: faithful,
+                   thesis: {reading: "slower initial learning than random goals", section: "§7.2.2"},
+                   verdict: "see its comparison with random goals"}
+  dense_random_last5: {figure: "Fig. 7.1, Table B.1", label: "dense, random goals, last 5", config: configs/ur3e_dense_random.yaml,
+                       data: [docs/data/ur3e_dense_random_4000ep_seeds01, docs/data/ur3e_dense_random_4000ep_seeds234],
+                       episode: 4000, last: 5, seeds: 5, thesis: {reading: "reaches almost all goals", section: "§7.2.1"},
+                       verdict: "reaches almost all goals, as the thesis says"}
+  dense_asp_last5: {figure: "Fig. 7.1, Table B.2", label: "dense, ASP, last 5", config: configs/ur3e_dense_asp.yaml,
+                    data: [docs/data/ur3e_dense_asp_4000ep_seeds01, docs/data/ur3e_dense_asp_4000ep_seeds234],
+                    episode: 4000, last: 5, seeds: 5, loop: faithful,
+                    thesis: {reading: "lower than random goals", section: "§7.2.2"}, verdict: "see its comparison with random goals"}
+  dense_asp_bc_last5: {figure: "Fig. 7.1, Table B.3", label: "dense, ASP + BC, last 5", config: configs/ur3e_dense_asp_bc.yaml,
+                       data: [docs/data/ur3e_dense_asp_bc_4000ep_seeds01, docs/data/ur3e_dense_asp_bc_4000ep_seeds234],
+                       episode: 4000, last: 5, seeds: 5, loop: faithful,
+                       thesis: {reading: "slightly above ASP, still below random goals", section: "§7.2.2"},
+                       verdict: "see its comparisons"}
+
+  # -- UR3e sparse: the vectorised loop (the configs before issue 18), HER's own metric, longer runs
+  ur3e_asp_vec: {figure: "Fig. 7.4", label: "UR3e sparse, ASP, vectorised loop",
+                 config: "configs/ur3e_sparse_asp.yaml before issue 18", data: [docs/data/ur3e_sparse_asp], episode: 4000,
+                 seeds: 5, loop: vectorised,
+                 thesis: {reading: "plateaus around 0.2", section: "§7.3.2; the extended abstract", value: 0.2}}
+  ur3e_asp_vec_10000: {figure: "Fig. 7.4", label: "UR3e sparse, ASP, vectorised loop, 10,000 episodes",
+                       config: "configs/ur3e_sparse_asp.yaml before issue 18", data: [docs/data/ur3e_sparse_asp],
+                       episode: 10000, seeds: 5, loop: vectorised, thesis: {reading: "plateaus around 0.2"},
+                       verdict: "past the thesis's likely length (4,000): not compared"}
+  ur3e_asp_bc_10000: {figure: "Fig. 7.4, Table B.6", label: "UR3e sparse, ASP + BC, continued to 10,000 episodes",
+                      config: configs/ur3e_sparse_asp_bc.yaml, data: [docs/data/ur3e_sparse_asp_bc_faithful_10000ep],
+                      episode: 10000, seeds: 5, loop: faithful, thesis: {reading: "~0.2"},
+                      verdict: "past the thesis's likely length (4,000): not compared"}
+  ur3e_asp_bc_vec: {figure: "Fig. 7.4, Table B.6", label: "UR3e sparse, ASP + BC, vectorised loop",
+                    config: "configs/ur3e_sparse_asp_bc.yaml before issue 18", data: [docs/data/ur3e_sparse_asp_bc],
+                    episode: 4000, seeds: 5, loop: vectorised,
+                    thesis: {reading: "does not improve that asymptotic performance (~0.2)", section: "§7.3.2", value: 0.2}}
+  ur3e_asp_bc_vec_5800: {figure: "Fig. 7.4, Table B.6", label: "UR3e sparse, ASP + BC, vectorised loop, 5,800 episodes (shortened)",
+                         config: "configs/ur3e_sparse_asp_bc.yaml before issue 18", data: [docs/data/ur3e_sparse_asp_bc],
+                         episode: 5800, seeds: 5, loop: vectorised, thesis: {reading: "~0.2"},
+                         verdict: "past the thesis's likely length (4,000): not compared"}
+  ur3e_her_train: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, training success", config: configs/ur3e_sparse_her.yaml,
+                   data: [docs/data/ur3e_sparse_her], episode: 4000, seeds: 5, column: train_success,
+                   thesis: {reading: "stagnates around 0.8 (on its training episodes)", section: "§7.3.3", value: 0.8}}
+  ur3e_her_10000: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, 10,000 episodes", config: configs/ur3e_sparse_her.yaml,
+                   data: [docs/data/ur3e_sparse_her], episode: 10000, seeds: 5, thesis: {reading: "stagnates around 0.8"},
+                   verdict: "past the thesis's likely length (4,000): not compared"}
+
+  # -- UR3e sparse at 2,000 episodes: BC's initial learning speed
+  ur3e_asp_2000: {figure: "Fig. 7.4", label: "ASP at 2,000, faithful", config: configs/ur3e_sparse_asp.yaml,
+                  data: [docs/data/ur3e_sparse_asp_faithful_4000ep], episode: 2000, seeds: 5, loop: faithful,
+                  thesis: {reading: "the baseline for BC", section: "§7.3.2"}, verdict: "see its comparison with ASP + BC"}
+  ur3e_asp_bc_2000: {figure: "Fig. 7.4", label: "ASP + BC at 2,000, faithful", config: configs/ur3e_sparse_asp_bc.yaml,
+                     data: [docs/data/ur3e_sparse_asp_bc_faithful_4000ep], episode: 2000, seeds: 5, loop: faithful,
+                     thesis: {reading: "slightly increases the initial learning speed", section: "§7.3.2"},
+                     verdict: "see its comparison with ASP"}
+  ur3e_asp_vec_2000: {figure: "Fig. 7.4", label: "ASP at 2,000, vectorised", config: "configs/ur3e_sparse_asp.yaml before issue 18",
+                      data: [docs/data/ur3e_sparse_asp], episode: 2000, seeds: 5, loop: vectorised,
+                      thesis: {reading: "the baseline for BC", section: "§7.3.2"}, verdict: "see its comparison with ASP + BC"}
+  ur3e_asp_bc_vec_2000: {figure: "Fig. 7.4", label: "ASP + BC at 2,000, vectorised",
+                         config: "configs/ur3e_sparse_asp_bc.yaml before issue 18", data: [docs/data/ur3e_sparse_asp_bc],
+                         episode: 2000, seeds: 5, loop: vectorised,
+                         thesis: {reading: "slightly increases the initial learning speed", section: "§7.3.2"},
+                         verdict: "see its comparison with ASP"}
+
+  # -- UR3e sparse, plain ASP: one factor of the faithful loop at a time (issue 18)
+  ur3e_sepnets: {figure: "–", label: "ASP, ppo.shared_trunk=false", config: "configs/ur3e_sparse_asp.yaml + ppo.shared_trunk=false",
+                 data: [docs/data/ur3e_sparse_asp_faithful_sepnets_4000ep], episode: 4000, seeds: 5, loop: "faithful, one switch",
+                 verdict: "an ablation"}
+  ur3e_iteration: {figure: "–", label: "ASP, curriculum.asp.alice_updates=iteration",
+                   config: "configs/ur3e_sparse_asp.yaml + curriculum.asp.alice_updates=iteration",
+                   data: [docs/data/ur3e_sparse_asp_iteration_4000ep], episode: 4000, seeds: 5, loop: per iteration,
+                   verdict: "an ablation"}
+  ur3e_gaussnoise: {figure: "–", label: "ASP, td3.uniform_target_noise=false",
+                    config: "configs/ur3e_sparse_asp.yaml + td3.uniform_target_noise=false",
+                    data: [docs/data/ur3e_sparse_asp_faithful_gaussnoise_4000ep], episode: 4000, seeds: 5,
+                    loop: "faithful, one switch", verdict: "an ablation"}
+  ur3e_stoprecorded: {figure: "–", label: "ASP, curriculum.asp.stop_step=recorded",
+                      config: "configs/ur3e_sparse_asp.yaml + curriculum.asp.stop_step=recorded",
+                      data: [docs/data/ur3e_sparse_asp_faithful_stoprecorded_4000ep], episode: 4000, seeds: 5,
+                      loop: "faithful, one switch", verdict: "an ablation"}
+
+  # -- beyond the thesis on the UR3e (issue 20): configs/ur3e_sparse_asp.yaml (Table B.5's Bob) + one --set
+  ur3e_random_b5: {figure: "–", label: "UR3e: random goals, B.5's Bob", config: "ur3e_sparse_asp + curriculum.name=random",
+                   data: [docs/data/ur3e_sparse_random_4000ep], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_vds: {figure: "–", label: "UR3e: VDS", config: "ur3e_sparse_asp + curriculum.name=vds",
+             data: [docs/data/ur3e_sparse_vds_4000ep], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_mega: {figure: "–", label: "UR3e: MEGA", config: "ur3e_sparse_asp + curriculum.name=mega",
+              data: [docs/data/ur3e_sparse_mega_4000ep], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_mega_target: {figure: "–", label: "UR3e: MEGA, target space only",
+                     config: "ur3e_sparse_asp + curriculum.name=mega, mega_target_only=true",
+                     data: [docs/data/ur3e_sparse_mega_target_4000ep], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_her_b5: {figure: "–", label: "UR3e: HER, B.5's Bob", config: "ur3e_sparse_asp + curriculum.name=her, her_terminal=stored",
+                data: [docs/data/ur3e_sparse_her_b5bob_4000ep], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_mega_her: {figure: "–", label: "UR3e: MEGA + HER relabelling",
+                  config: "ur3e_sparse_asp + curriculum.name=mega, hindsight=true, her_terminal=stored",
+                  data: [docs/data/ur3e_sparse_mega_her_4000ep_seeds012, docs/data/ur3e_sparse_mega_her_4000ep_seeds34],
+                  episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_stophead: {figure: "–", label: "UR3e: ASP + STOP head", config: "ur3e_sparse_asp + curriculum.asp.stop=head",
+                  data: [docs/data/ur3e_sparse_asp_stophead_faithful_4000ep_seeds012,
+                         docs/data/ur3e_sparse_asp_stophead_faithful_4000ep_seeds34],
+                  episode: 4000, seeds: 5, loop: faithful, verdict: "a proposal of the thesis, not run there"}
+  ur3e_per: {figure: "–", label: "UR3e: ASP + PER with recency", config: configs/ur3e_sparse_asp_per.yaml,
+             data: [docs/data/ur3e_sparse_asp_per_faithful_4000ep_seeds012, docs/data/ur3e_sparse_asp_per_faithful_4000ep_seeds34],
+             episode: 4000, seeds: 5, loop: faithful, verdict: "a proposal of the thesis, not run there"}
+  ur3e_demo: {figure: "–", label: "UR3e: ASP + demonstration buffer, Q-filter",
+              config: "ur3e_sparse_asp + curriculum.asp.demo_buffer, td3.bc_coef=1",
+              data: [docs/data/ur3e_sparse_asp_demo_faithful_4000ep], episode: 4000, seeds: 5, loop: faithful,
+              verdict: "a proposal of the thesis, not run there"}
+  ur3e_svpg: {figure: "–", label: "UR3e: four Alices kept apart by SVPG", config: configs/ur3e_sparse_asp_svpg.yaml,
+              data: [docs/data/ur3e_sparse_asp_svpg_4000ep], episode: 4000, seeds: 5, loop: per iteration,
+              verdict: "a proposal of the thesis, not run there"}
+  ur3e_four_alices: {figure: "–", label: "UR3e: four Alices taking turns",
+                     config: "ur3e_sparse_asp + curriculum.asp.alice_updates=iteration, num_alices=4",
+                     data: [docs/data/ur3e_sparse_asp_four_alices_iteration_4000ep], episode: 4000, seeds: 5,
+                     loop: per iteration, verdict: "the thesis's §6.5 device, not run on the UR3e there"}
+
+  # -- the fast HER recipe (issue 17) against Table 7.2's config
+  her_fast_1000: {figure: "–", label: "fast recipe at 1,000", config: configs/ur3e_sparse_her_fast.yaml,
+                  data: [docs/data/ur3e_sparse_her_fast], episode: 1000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_her_1000: {figure: "Fig. 7.8", label: "Table 7.2's HER at 1,000", config: configs/ur3e_sparse_her.yaml,
+                  data: [docs/data/ur3e_sparse_her], episode: 1000, seeds: 5, verdict: "not in the thesis"}
+  her_fast_3000: {figure: "–", label: "fast recipe at 3,000", config: configs/ur3e_sparse_her_fast.yaml,
+                  data: [docs/data/ur3e_sparse_her_fast], episode: 3000, seeds: 5, verdict: "not in the thesis"}
+  ur3e_her_3000: {figure: "Fig. 7.8", label: "Table 7.2's HER at 3,000", config: configs/ur3e_sparse_her.yaml,
+                  data: [docs/data/ur3e_sparse_her], episode: 3000, seeds: 5, verdict: "not in the thesis"}

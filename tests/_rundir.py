@@ -31,7 +31,7 @@ def write_run_dir(path: Path, *, name: str = "exp", env: str = "pointmass", dim:
     path.mkdir(parents=True, exist_ok=True)
     r = np.random.default_rng(rng)
     data = {"name": name, "env": {"name": env, "dim": dim, "reward": "sparse"},
-            "curriculum": {"name": curriculum, "dynamic_window": curriculum == "asp"},
+            "curriculum": {"name": curriculum, **({"asp": {"dynamic_window": True}} if curriculum == "asp" else {})},
             "train": {"seeds": seeds, "episodes": episodes, "eval_every": eval_every}}
     (path / "config.yaml").write_text(config.dump(config.from_dict(data)))
     (path / "versions.json").write_text(json.dumps({"numpy": np.__version__}))
@@ -84,6 +84,6 @@ def write_curriculum_chunks(path: Path, *, env: str, dim: int, seeds: int, episo
         success = r.random(dist.shape) < np.clip(1.2 - dist + t, 0, 1)
         alice = np.full(success.shape, from_alice)
         if from_alice:
-            alice[:, ::5] = False  # every 5th goal random, as with curriculum.random_goal_every
+            alice[:, ::5] = False  # every 5th goal random, as with curriculum.asp.random_goal_every
         np.savez(path / "curriculum" / f"goals_{start:09d}.npz", episode=ep.astype(np.int32),
                  goal=goal.astype(np.float32), success=success, from_alice=alice)

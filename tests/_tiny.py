@@ -18,4 +18,4 @@ TINY = {
 }
 
 # the same with ASP and Alice's time reward (the sharding and sweep tests)
-TINY_ASP = C.apply_overrides(TINY, {"curriculum.name": "asp", "curriculum.alice_reward": "time"})
+TINY_ASP = C.apply_overrides(TINY, {"curriculum.name": "asp", "curriculum.asp.alice_reward": "time"})

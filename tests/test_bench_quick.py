@@ -40,7 +40,7 @@ def test_asp_config_is_table_7_2():
     assert (cfg.curriculum.name, cfg.env.name, cfg.env.reward, cfg.train.seeds) == ("her", "ur3e", "sparse", 5)
     assert (t.actor_lr, t.critic_lr, t.expl_noise, t.batch_size, t.train_freq, t.train_freq_unit) == (
         1e-3, 1e-3, 0.4, 64, 50.0, "episode")
-    assert (cfg.curriculum.her_strategy, cfg.curriculum.her_k, t.hidden, t.layers) == ("future", 4, 256, 2)
+    assert (cfg.curriculum.her.strategy, cfg.curriculum.her.k, t.hidden, t.layers) == ("future", 4, 256, 2)
 
 
 def test_throughput_subset_runs(tmp_path):

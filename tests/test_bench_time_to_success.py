@@ -24,7 +24,8 @@ def test_sb3_settings_follow_table_7_2_and_the_fast_config():
     # the fast config is the thesis's task and evaluation
     thesis = C.load(tts.CONFIGS["thesis"])
     assert fast.env == thesis.env
-    assert dataclasses.replace(fast.curriculum, her_terminal=thesis.curriculum.her_terminal) == thesis.curriculum
+    her = dataclasses.replace(fast.curriculum.her, terminal=thesis.curriculum.her.terminal)
+    assert dataclasses.replace(fast.curriculum, her=her) == thesis.curriculum
     assert (fast.td3.max_steps, fast.train.eval_every, fast.train.eval_goals) == (200, 100, 20)
 
 

@@ -18,7 +18,7 @@ name: tiny_cli
 env: {name: pointmass, dim: 2}
 ppo: {hidden: 16, max_steps: 8, epochs: 2}
 td3: {hidden: 16, max_steps: 10, batch_size: 16, buffer_size: 500, train_freq: 2, train_freq_unit: episode}
-curriculum: {name: asp, alice_reward: time}
+curriculum: {name: asp, asp: {alice_reward: time}}
 train: {episodes: 16, num_envs: 4, eval_every: 8, eval_goals: 5, seeds: 2}
 """
 
@@ -34,7 +34,7 @@ def test_help(cmd, capsys):
 def test_config_fields_and_errors(tmp_path, capsys):
     assert cli.main(["config", "--fields"]) == 0
     out = capsys.readouterr().out
-    assert "td3.actor_lr" in out and "curriculum.alice_reward" in out
+    assert "td3.actor_lr" in out and "curriculum.asp.alice_reward" in out
     assert cli.main(["train", str(tmp_path / "missing.yaml")]) == 2
     assert "cannot read config file" in capsys.readouterr().err
 
@@ -204,7 +204,8 @@ def test_impossible_buffer_is_one_line_and_leaves_no_run_directory(tmp_path, cap
     assert not out.exists()
     # a demonstration buffer that cannot fit beside a small replay is refused the same way
     code = cli.main(["train", str(config), "--out", str(out), "--no-progress", "--set", "curriculum.name=asp",
-                     "--set", "curriculum.demo_buffer=true", "--set", "curriculum.demo_buffer_size=1000000000000"])
+                     "--set", "curriculum.asp.demo_buffer=true",
+                     "--set", "curriculum.asp.demo_buffer_size=1000000000000"])
     assert "of sum tree and demonstration buffer" in _one_line_error(code, capsys)
     assert not out.exists()
 

@@ -53,17 +53,37 @@ def test_overrides(tmp_path):
         ("", ["train.num_envs=7"], r"train\.eval_every = 100: must be a multiple of train\.num_envs"),
         ("env: {name: pendulum}\n", [], r"pendulum is not goal-conditioned"),
         ("td3: [1, 2]\n", [], r"td3 must be a mapping"),
-        ("curriculum: {name: asp, hindsight: true, her_k: 0}\n", [], r"hindsight = true needs .* her_k 0"),
+        ("curriculum: {name: asp, hindsight: true, her: {k: 0}}\n", [], r"hindsight = true needs .* her\.k 0"),
         ("curriculum: {name: vds}\ntd3: {algo: ddpg}\n", [], r"vds' scores goals .* td3\.algo = 'ddpg' has one"),
-        ("curriculum: {name: vds, vds_candidates: 0}\n", [], r"curriculum\.vds_candidates = 0: must be >= 1"),
-        ("curriculum: {name: mega, mega_bandwidth: 0}\n", [], r"curriculum\.mega_bandwidth = 0\.0: must be > 0"),
+        ("curriculum: {name: vds, vds: {candidates: 0}}\n", [], r"curriculum\.vds\.candidates = 0: must be >= 1"),
+        ("curriculum: {name: mega, mega: {bandwidth: 0}}\n", [], r"curriculum\.mega\.bandwidth = 0\.0: must be > 0"),
         ("td3: {per_alpha: 1.5}\n", [], r"td3\.per_alpha = 1\.5: must be >= 0\.0 and <= 1\.0"),
-        ("curriculum: {name: random, demo_buffer: true}\n", [], r"demo_buffer = true needs curriculum\.name 'asp'"),
-        ("curriculum: {name: asp, demo_buffer: true, behaviour_cloning: true}\n", [], r"behaviour_cloning false"),
-        ("curriculum: {name: asp, demo_buffer: true, demo_batch: 128}\n", [], r"demo_batch < td3\.batch_size"),
-        ("curriculum: {name: asp, alices: svpg, num_alices: 3}\n", [], r"alices = 'svpg' needs .* dividing train"),
-        ("curriculum: {name: asp, alices: svpg, num_alices: 2, alice_updates: episode}\n", [], r"svpg' needs"),
-        ("td3: {bc_coef: 0.5}\n", [], r"td3\.bc_coef = 0\.5: the imitation loss needs curriculum\.demo_buffer"),
+        ("curriculum: {name: random, asp: {demo_buffer: true}}\n", [],
+         r"curriculum\.asp: options of teacher 'asp', but curriculum\.name is 'random', which ignores them"),
+        ("curriculum: {name: asp, asp: {demo_buffer: true, behaviour_cloning: true}}\n", [],
+         r"behaviour_cloning false"),
+        ("curriculum: {name: asp, asp: {demo_buffer: true, demo_batch: 128}}\n", [], r"demo_batch < td3\.batch_size"),
+        ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 3}}\n", [],
+         r"alices = 'svpg' needs .* dividing train"),
+        ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 2, alice_updates: episode}}\n", [], r"svpg' needs"),
+        ("curriculum: {name: asp}\ntd3: {bc_coef: 0.5}\n", [],
+         r"td3\.bc_coef = 0\.5: the imitation loss needs curriculum\.asp\.demo_buffer"),
+        ("td3: {bc_coef: 0.5}\n", [], r"td3\.bc_coef = 0\.5: the imitation loss needs demonstrations, which teacher "
+                                      r"'random' does not give"),
+        # teachers' sections (issue 38): an option the chosen teacher ignores is refused, naming the section
+        ("curriculum: {name: her}\n", ["curriculum.asp.stop=head"], r"curriculum\.asp: options of teacher 'asp', but "
+                                                                     r"curriculum\.name is 'her'"),
+        ("curriculum: {name: asp, her: {k: 2}}\n", [], r"curriculum\.her: HER relabelling options, but teacher 'asp' "
+                                                       r"does not relabel"),
+        ("curriculum: {name: her, her: {k: 2, bogus: 1}}\n", [], r"unknown field 'curriculum\.her\.bogus'"),
+        ("curriculum: {name: random, random: {}}\n", [], r"unknown field 'curriculum\.random'; allowed in "
+                                                          r"curriculum with teacher 'random': name, hindsight$"),
+        # a flat key of before issue 38 names its new place
+        ("curriculum: {name: asp, alice_reward: time}\n", [], r"curriculum\.alice_reward is now "
+                                                               r"curriculum\.asp\.alice_reward .*--migrate"),
+        ("curriculum: {name: her, her_k: 2}\n", [], r"curriculum\.her_k is now curriculum\.her\.k"),
+        ("curriculum: {name: her, stop: head}\n", [], r"curriculum\.stop: an option of teacher 'asp' \(now "
+                                                       r"curriculum\.asp\.stop\), which teacher 'her' ignores"),
         # a repeated key is refused (PyYAML would keep the last), at any depth
         ("td3: {actor_lr: 0.1}\ntd3: {critic_lr: 0.1}\n", [],
          r"not valid YAML \(line 2.*duplicate key 'td3' \(first at line 1\)"),
@@ -90,10 +110,72 @@ def test_unreadable_and_invalid_yaml(tmp_path):
 
 
 def test_every_shipped_config_is_valid():
-    files = sorted((REPO / "configs").glob("*.yaml"))
-    assert files, "configs/ has no experiments"
+    files = sorted((REPO / "configs").glob("*.yaml")) + sorted((REPO / "bench" / "configs").glob("*.yaml"))
+    assert len(files) > 20, "configs/ has no experiments"
     for f in files:
         C.load(f)
+
+
+def test_every_committed_run_config_migrates_with_its_values():
+    """docs/data's configs were written before teachers had sections (issue 38): each loads through the
+    migration, and every flat key of the chosen teacher (or of HER where Bob's minibatches are relabelled)
+    holds its old value at its new place."""
+    files = sorted((REPO / "docs" / "data").glob("**/*.yaml"))
+    assert len(files) > 40
+    moved = 0
+    for f in files:
+        old = C.read(f)
+        cfg = C.load(f, old_layout=True)
+        for key, value in (old.get("curriculum") or {}).items():
+            owners = {k: t for t, s in C.TEACHER_SCHEMAS.items() for k in s.moved}
+            section = {**{k: "her" for k in C.HER_MOVED}, **owners}.get(key)
+            if section is None:  # today's keys (and sections, in files written since)
+                assert C.to_dict(cfg)["curriculum"][key] == value, (f, key)
+            elif section == cfg.curriculum.name or (section == "her" and cfg.curriculum.relabels):
+                field = C.HER_MOVED.get(key) or C.TEACHER_SCHEMAS[section].moved[key]
+                assert getattr(getattr(cfg.curriculum, section), field) == value, (f, key)
+                moved += 1
+    assert moved > 100
+
+
+def test_migrate_moves_the_teachers_keys_and_drops_what_the_run_ignored():
+    old = {"curriculum": {"name": "asp", "alice_reward": "time", "hindsight": True, "her_k": 2, "vds_candidates": 64,
+                          "mega_bandwidth": 0.3}}
+    new, notes = C.migrate(old)
+    assert new["curriculum"] == {"name": "asp", "asp": {"alice_reward": "time"}, "hindsight": True, "her": {"k": 2}}
+    assert notes == ["curriculum.alice_reward -> curriculum.asp.alice_reward", "curriculum.her_k -> curriculum.her.k",
+                     "curriculum.mega_bandwidth = 0.3 dropped: teacher 'asp' ignores it (and the run did)"]
+    assert C.migrate(new) == (new, [])  # today's layout comes back unchanged
+    assert C.migrate({"curriculum": {"name": "random", "her_k": 4}})[0]["curriculum"] == {"name": "random"}
+
+
+def test_config_migrate_rewrites_an_old_file_keeping_its_comments(tmp_path):
+    p = write(tmp_path, "# ASP, windowed; the other loop: --set curriculum.window_per=slot\n"
+                        "name: old\nenv: {name: pointmass, dim: 2}\n"
+                        "curriculum: {name: asp, dynamic_window: true,\n             window_per: seed}\n"
+                        "train: {episodes: 100}  # short\n")
+    cli = [sys.executable, "-m", "asp_jax.cli", "config", str(p), "--migrate"]
+    r = subprocess.run(cli, capture_output=True, text=True, timeout=HANG_GUARD_S)
+    assert r.returncode == 0, r.stderr
+    assert "curriculum.dynamic_window -> curriculum.asp.dynamic_window" in r.stdout
+    text = p.read_text()
+    assert text.startswith("# ASP, windowed; the other loop: --set curriculum.asp.window_per=slot\nname: old\n")
+    assert "train: {episodes: 100}  # short" in text  # lines outside curriculum stay as they were
+    cfg = C.load(p)
+    assert (cfg.curriculum.asp.dynamic_window, cfg.curriculum.asp.window_per) == (True, "seed")
+    r = subprocess.run(cli, capture_output=True, text=True, timeout=HANG_GUARD_S)
+    assert r.returncode == 0 and "already in today's layout" in r.stdout and p.read_text() == text
+
+
+def test_curriculum_sections_round_trip_and_read_as_attributes():
+    cfg = C.from_dict({"curriculum": {"name": "asp", "hindsight": True, "asp": {"stop": "head"}}})
+    assert cfg.curriculum.asp.stop == "head" and cfg.curriculum.her.k == 4
+    assert C.from_dict(C.to_dict(cfg)) == cfg
+    assert C.to_dict(C.from_dict({"curriculum": {"name": "vds"}}))["curriculum"] == {
+        "name": "vds", "hindsight": False, "vds": {"candidates": 64}}
+    with pytest.raises(AttributeError, match="holds no options of teacher 'mega'"):
+        _ = cfg.curriculum.mega
+    assert cfg.replace(**{"curriculum.asp.stop": "norm"}).curriculum.asp.stop == "norm"
 
 
 def test_asp_window_her_config_is_b7_plus_hindsight():
@@ -101,6 +183,7 @@ def test_asp_window_her_config_is_b7_plus_hindsight():
     b7, her = (C.to_dict(C.load(REPO / "configs" / f)) for f in ("ur3e_sparse_asp_window.yaml",
                                                                  "ur3e_sparse_asp_window_her.yaml"))
     assert her["curriculum"].pop("hindsight") is True and b7["curriculum"].pop("hindsight") is False
+    assert her["curriculum"].pop("her") == {"strategy": "future", "k": 4, "terminal": "success"}
     assert (her.pop("name"), b7.pop("name")) == ("ur3e_sparse_asp_window_her", "ur3e_sparse_asp_window")
     assert her == b7
 
@@ -115,10 +198,11 @@ def test_issue_20_replay_configs_differ_from_their_asp_configs_only_in_the_repla
     asp.pop("name"), per.pop("name")
     assert per == asp
     bc, demo = load("ur3e_sparse_asp_bc.yaml"), load("ur3e_sparse_asp_demo.yaml")
-    assert bc["curriculum"].pop("behaviour_cloning") and not demo["curriculum"].pop("behaviour_cloning")
-    for section, keys in (("curriculum", ("demo_buffer", "demo_buffer_size", "demo_batch")), ("td3", ("bc_coef",))):
-        for k in keys:
-            bc[section].pop(k), demo[section].pop(k)
+    bc_asp, demo_asp = bc["curriculum"]["asp"], demo["curriculum"]["asp"]
+    assert bc_asp.pop("behaviour_cloning") and not demo_asp.pop("behaviour_cloning")
+    for k in ("demo_buffer", "demo_buffer_size", "demo_batch"):
+        bc_asp.pop(k), demo_asp.pop(k)
+    bc["td3"].pop("bc_coef"), demo["td3"].pop("bc_coef")
     bc.pop("name"), demo.pop("name")
     assert demo == bc
 
@@ -128,11 +212,12 @@ def test_svpg_configs_differ_from_their_baselines_only_in_the_alices():
     for base, svpg in (("pointmass_2d_two_alices.yaml", "pointmass_2d_svpg.yaml"),
                        ("ur3e_sparse_asp.yaml", "ur3e_sparse_asp_svpg.yaml")):
         a, b = load(base), load(svpg)
-        assert b["curriculum"].pop("alices") == "svpg" and a["curriculum"].pop("alices") == "turns"
-        assert b["curriculum"].pop("alice_updates") == "iteration"
-        a["curriculum"].pop("alice_updates")
+        sa, sb = a["curriculum"]["asp"], b["curriculum"]["asp"]
+        assert sb.pop("alices") == "svpg" and sa.pop("alices") == "turns"
+        assert sb.pop("alice_updates") == "iteration"
+        sa.pop("alice_updates")
         for k in ("num_alices", "svpg_temperature"):
-            a["curriculum"].pop(k), b["curriculum"].pop(k)
+            sa.pop(k), sb.pop(k)
         a.pop("name"), b.pop("name")
         assert a == b
 

@@ -239,7 +239,7 @@ def test_mega_proposes_the_rarest_achieved_goal_and_random_goals_before_any_data
 
     from asp_jax.curricula import mega
 
-    cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1, mega_target_only=False)
+    cur = SimpleNamespace(options=mega.MEGAConfig(candidates=64, kde_samples=64, bandwidth=0.1))
     teacher = mega.MEGA(SimpleNamespace(curriculum=cur, train=SimpleNamespace(num_envs=3)), None, None)
     example = {"achieved_next": jnp.zeros(1)}
     empty = replay.init(16, example, check=False)
@@ -270,7 +270,7 @@ def test_mega_target_only_skips_rare_goals_outside_the_target_cells():
     for only, rows, want in ((False, near0 + mid + [[1.0]], [[1.0]] * 3),  # the rarest: outside the box
                              (True, near0 + mid + [[1.0]], [[0.4]] * 3),  # the rarest in a target cell
                              (True, [[0.7], [1.0]], fallback)):  # none in a target cell: the random goals
-        cur = SimpleNamespace(mega_candidates=64, mega_kde_samples=64, mega_bandwidth=0.1, mega_target_only=only)
+        cur = SimpleNamespace(options=mega.MEGAConfig(candidates=64, kde_samples=64, bandwidth=0.1, target_only=only))
         teacher = mega.MEGA(SimpleNamespace(curriculum=cur, train=SimpleNamespace(num_envs=3)), None, None)
         teacher.goal_grid = grid  # (a cached property: set it, as a test grid)
         buf = replay.add(empty, {"achieved_next": jnp.asarray(rows)}, jnp.ones(len(rows), bool))
@@ -356,3 +356,29 @@ def test_her_minibatch_and_td3_critic_step_match_a_hand_computation():
     np.testing.assert_allclose(float(m["critic_loss"]), loss, rtol=1e-5)
     np.testing.assert_allclose(float(m["q_mean"]), np.mean(q[0]), rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(m["td_abs"], np.max(np.abs(np.stack(q) - y), axis=0), rtol=1e-5, atol=1e-6)
+
+
+def test_her_focus_failure_average_and_weighting_by_hand():
+    from types import SimpleNamespace
+
+    from asp_jax import diversity
+    from asp_jax.curricula import her_focus
+
+    # cells 0 and 2 got goals: cell 0 two (one failed), cell 2 one (failed); decay 0.5
+    failure = her_focus.update_failure(jnp.asarray([1.0, 1.0, 0.4]), jnp.asarray([0, 0, 2, 1]),
+                                       jnp.asarray([True, True, True, False]), jnp.asarray([True, False, True, True]),
+                                       0.5)
+    np.testing.assert_allclose(np.asarray(failure), [0.5 * 1.0 + 0.5 * 0.5, 1.0, 0.5 * 0.4 + 0.5 * 1.0])
+    # 1-D goals in [0, 1) on 2 cells; Bob never fails in cell 0 and always in cell 1: with floor 0.01 the
+    # picks land in cell 1 in proportion 1.01 : 0.01 per candidate pair
+    grid = diversity.GoalGrid(lo=np.float32([0.0]), hi=np.float32([1.0]), cells=2, target=np.ones(2, bool))
+    env = SimpleNamespace(sample_goal=lambda k: jax.random.uniform(k, (1,)))
+    cfg = SimpleNamespace(curriculum=SimpleNamespace(options=her_focus.FocusConfig(candidates=2, floor=0.01)),
+                          train=SimpleNamespace(num_envs=4000))
+    teacher = her_focus.HERFocus(cfg, env, None)
+    teacher.goal_grid = grid
+    state = her_focus.FocusState(failure=jnp.asarray([0.0, 1.0]))
+    goals, mine, _ = teacher.propose(state, None, None, None, None, None, jax.random.PRNGKey(0))
+    # P(cell 1) = P(both candidates in 1) + P(one each) x 1.01 / 1.02 = 0.25 + 0.5 x 0.990 = 0.745
+    assert np.mean(np.asarray(goals)[:, 0] >= 0.5) == pytest.approx(0.25 + 0.5 * 1.01 / 1.02, abs=0.025)
+    assert np.asarray(mine).all()

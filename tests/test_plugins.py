@@ -3,14 +3,17 @@ together for 2 chunks; the teacher's metric and the env's evaluation column land
 in the package knows either.
 
 The environment is a point on a circle (its angle moved by at most 0.1 rad per step, the goal an angle,
-reached within 0.1 of chord length); the teacher repeats the goals Bob failed in the previous iteration.
+reached within 0.1 of chord length); the teacher repeats the goals Bob failed in the previous iteration,
+each with the chance of its one option, ``curriculum.repeat_failures.share``.
 """
 
 import csv
+from dataclasses import dataclass
 
 import jax
 import jax.numpy as jnp
 import numpy as np
+import pytest
 from flax import struct
 
 from asp_jax import config as C
@@ -73,16 +76,22 @@ class Failed:
     failed: jax.Array  # [B] Bob missed them
 
 
+@dataclass(frozen=True)
+class RepeatOptions:  # its config section, curriculum.repeat_failures
+    share: float = C.option(1.0, lo=0.0, hi=1.0, doc="chance that a goal Bob failed comes back")
+
+
 @curricula.register
 class RepeatFailures(Teacher):
-    name, columns = "repeat_failures", ("repeated",)
+    name, columns, options = "repeat_failures", ("repeated",), RepeatOptions
 
     def init(self, key):
         return Failed(jnp.zeros((self.num_envs, self.env.goal_dim)), jnp.zeros((self.num_envs,), bool))
 
     def propose(self, state, bob, buffer, inits, random_goals, reset_keys, key):
-        goals = jnp.where(state.failed[:, None], state.goals, random_goals)
-        return goals, state.failed, goals  # goals, chosen by the teacher, record for learn
+        again = state.failed & (jax.random.uniform(key, state.failed.shape) < self.opts.share)
+        goals = jnp.where(again[:, None], state.goals, random_goals)
+        return goals, again, goals  # goals, chosen by the teacher, record for learn
 
     def learn(self, state, record, from_teacher, bob_result, buffer, key):
         return Failed(record, ~bob_result.success), buffer, {"repeated": jnp.mean(from_teacher)}
@@ -90,7 +99,9 @@ class RepeatFailures(Teacher):
 
 def test_an_environment_and_a_teacher_from_outside_the_package_train_together(tmp_path):
     cfg = C.from_dict(C.apply_overrides(TINY, {"env.name": "ring", "env.success_radius": 0.1,
-                                               "curriculum.name": "repeat_failures"}), source="<plugins>")
+                                               "curriculum.name": "repeat_failures",
+                                               "curriculum.repeat_failures.share": 1.0}), source="<plugins>")
+    assert cfg.curriculum.repeat_failures == RepeatOptions(share=1.0)
     train.run(cfg, tmp_path / "toy", progress=False, plots=False)
     with open(tmp_path / "toy" / "metrics.csv") as f:
         rows = list(csv.DictReader(f))
@@ -104,3 +115,13 @@ def test_an_environment_and_a_teacher_from_outside_the_package_train_together(tm
     np.testing.assert_allclose(np.linalg.norm(cur["goal"], axis=-1), 1.0, rtol=1e-5)  # goals on the ring
     assert "alice_window" not in rows[0]  # ASP's columns are ASP's
     assert all(0.0 <= float(r["eval_success_far"]) <= 1.0 for r in rows)  # the env's evaluation column
+
+
+def test_a_teachers_section_is_validated_listed_and_refused_under_another_teacher():
+    ring = C.apply_overrides(TINY, {"env.name": "ring", "curriculum.name": "repeat_failures"})
+    with pytest.raises(C.ConfigError, match=r"curriculum\.repeat_failures\.share = 2\.0: must be >= 0\.0 and <= 1\.0"):
+        C.from_dict(C.apply_overrides(ring, {"curriculum.repeat_failures.share": 2.0}))
+    with pytest.raises(C.ConfigError, match=r"curriculum\.repeat_failures: options of teacher 'repeat_failures', "
+                                             r"but curriculum\.name is 'her'"):
+        C.from_dict(C.apply_overrides(ring, {"curriculum.name": "her", "curriculum.repeat_failures.share": 0.5}))
+    assert "curriculum.repeat_failures.share" in [row[0] for row in C.field_docs()]

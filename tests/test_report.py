@@ -1,10 +1,12 @@
 """``asp-jax report``: RESULTS.md's tables generated from docs/results.yaml and the data (issue 41)."""
 
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from asp_jax import cli, report
+from asp_jax import cli, plots, report
 from asp_jax.errors import UserError
 from tests._rundir import write_run_dir
 
@@ -89,3 +91,51 @@ def test_the_command_exits_non_zero_on_a_difference(tmp_path, capsys, monkeypatc
     assert "differs" in capsys.readouterr().err
     assert cli.main(["report", "--registry", str(reg), "--results", str(res)]) == 0
     assert cli.main(["report", "--registry", str(reg), "--results", str(res), "--check"]) == 0
+
+
+def test_an_entry_can_average_its_last_evaluations_or_read_another_column(tmp_path):
+    _setup(tmp_path)
+    run = plots.load_run(tmp_path / "data" / "slow")
+    ep, ev = list(run.episodes), run.table["eval_success"]
+    e = report.Entry(id="x", figure="F", label="x", config="c", data=("data/slow",), episode=400, seeds=5,
+                     verdict="v")
+    np.testing.assert_allclose(report.values(e, tmp_path), ev[:, ep.index(400)])
+    np.testing.assert_allclose(report.values(replace(e, episode=300, last=2), tmp_path),
+                               ev[:, [ep.index(200), ep.index(300)]].mean(axis=1))
+    np.testing.assert_allclose(report.values(replace(e, column="train_success"), tmp_path),
+                               run.table["train_success"][:, ep.index(400)])
+    # more evaluations than the run has, or an episode it never reached: NaN, which --check reports
+    assert np.isnan(report.values(replace(e, last=5), tmp_path)).all()
+    assert np.isnan(report.values(replace(e, episode=450), tmp_path)).all()
+
+
+BEYOND = """
+tables:
+  beyond:
+    thesis: false
+    rows: [a, c]
+    compare: [[c, a]]
+experiments:
+  a: {figure: "Fig. A", label: "slow", config: c.yaml, data: [data/slow], episode: 400, seeds: 5, verdict: "v"}
+  c: {figure: "–", label: "fast, training success", config: c.yaml, data: [data/fast], episode: 400, seeds: 5,
+      column: train_success, last: 2, verdict: "not in the thesis"}
+"""
+
+
+def test_a_table_beyond_the_thesis_drops_its_columns_and_names_each_rows_metric(tmp_path):
+    reg, res = _setup(tmp_path, BEYOND)
+    res.write_text("<!-- report:beyond -->\n<!-- /report:beyond -->\n")
+    assert report.run(reg, res, root=tmp_path) == []
+    text = res.read_text()
+    assert "| experiment | asp_jax: mean [BCa 95 % CI] (per seed) | IQM | episode | loop | data |" in text
+    assert "| 400, eval success | – | `slow` |" in text and "| last 2 to 400, train success | – | `fast` |" in text
+    assert "thesis's reading" not in text and "| fast, training success | slow |" in text
+
+
+@pytest.mark.parametrize("extra, match", [("column: nope", "column 'nope' is not a metrics.csv column"),
+                                          ("last: 0", "last = 0: expected a whole number")])
+def test_a_bad_column_or_window_is_one_line(tmp_path, extra, match):
+    (tmp_path / "r.yaml").write_text("experiments: {a: {figure: F, label: l, config: c, data: d, episode: 1, "
+                                     f"seeds: 5, verdict: v, {extra}}}}}\n")
+    with pytest.raises(UserError, match=match):
+        report.load(tmp_path / "r.yaml")

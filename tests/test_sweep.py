@@ -41,7 +41,7 @@ def test_samples_lie_in_table_7_1_and_group_by_static_values():
         assert len({tuple(trials[i][f] for f in static) for i in g}) == 1
     assert len(sweep.group_trials(sweep.space_for(cfg, "traced"), trials)) == 1
     # Alice's ranges are only searched for ASP
-    assert "ppo.ent_coef" not in {p.field for p in sweep.space_for(tiny(**{"curriculum.name": "her"}), "thesis")}
+    assert "ppo.ent_coef" not in {p.field for p in sweep.space_for(tiny(**{"curriculum": {"name": "her"}}), "thesis")}
 
 
 def test_sweep_trials_equal_single_runs_and_best_config(tmp_path, capsys):
@@ -89,7 +89,7 @@ def test_time_objective_grid_of_a_space_file(tmp_path):
     here from the written rows), a budget that stops trials through the host loop's progress_fn."""
     space = tmp_path / "space.yaml"
     space.write_text("td3.batch_size: {choice: [8, 16]}\ntd3.actor_lr: {choice: [0.001, 0.0001]}\n")
-    base = C.from_dict(C.apply_overrides(TINY, {"curriculum.name": "her", "train.episodes": 24}))
+    base = C.from_dict(C.apply_overrides(TINY, {"curriculum": {"name": "her"}, "train.episodes": 24}))
     s = sweep.run(base, tmp_path / "sw", trials=1, space_name=str(space), grid=True, seeds_per_trial=2,
                   objective="time", target=0.2, progress=False)
     assert [(r["td3.batch_size"], r["td3.actor_lr"]) for r in s["results"]] == [
@@ -149,7 +149,7 @@ def test_space_file_errors_are_one_line(tmp_path, capsys, text, msg):
 def test_a_list_of_trials_runs_each_as_written(tmp_path):
     space = tmp_path / "trials.yaml"
     space.write_text("- {}\n- {td3.batch_size: 8}\n- {td3.gamma: 0.9, td3.batch_size: 8}\n")
-    base = C.from_dict(C.apply_overrides(TINY, {"curriculum.name": "her", "train.episodes": 8, "train.seeds": 1}))
+    base = C.from_dict(C.apply_overrides(TINY, {"curriculum": {"name": "her"}, "train.episodes": 8, "train.seeds": 1}))
     s = sweep.run(base, tmp_path / "sw", trials=1, space_name=str(space), progress=False)
     got = [(r["td3.batch_size"], r["td3.gamma"]) for r in s["results"]]
     assert got == [(16, 0.99), (8, 0.99), (8, 0.9)] and s["complete"] and s["trials_done"] == 3

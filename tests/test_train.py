@@ -30,35 +30,37 @@ def read_metrics(run_dir):
 
 VARIANTS = {
     "random": {"curriculum.name": "random"},
-    "her": {"curriculum.name": "her", "curriculum.her_k": 4},
-    "vds": {"curriculum.name": "vds", "curriculum.vds_candidates": 6},
-    "mega": {"curriculum.name": "mega", "curriculum.mega_candidates": 5, "curriculum.mega_kde_samples": 7},
+    "her": {"curriculum.name": "her", "curriculum.her.k": 4},
+    "vds": {"curriculum.name": "vds", "curriculum.vds.candidates": 6},
+    "mega": {"curriculum.name": "mega", "curriculum.mega.candidates": 5, "curriculum.mega.kde_samples": 7},
     "asp_time_bc_randinit_randgoal_2alices": {
-        "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.behaviour_cloning": True,
-        "curriculum.random_init": True, "curriculum.random_goal_every": 2, "curriculum.num_alices": 2,
+        "curriculum.name": "asp", "curriculum.asp.alice_reward": "time", "curriculum.asp.behaviour_cloning": True,
+        "curriculum.asp.random_init": True, "curriculum.asp.random_goal_every": 2, "curriculum.asp.num_alices": 2,
     },
-    "asp_sparse_window_hindsight": {"curriculum.name": "asp", "curriculum.alice_reward": "sparse",
-                                    "curriculum.dynamic_window": True, "curriculum.hindsight": True,
+    "asp_sparse_window_hindsight": {"curriculum.name": "asp", "curriculum.asp.alice_reward": "sparse",
+                                    "curriculum.asp.dynamic_window": True, "curriculum.hindsight": True,
                                     "ppo.num_minibatches": 2},
-    "asp_time_bounded_steps": {"curriculum.name": "asp", "curriculum.alice_reward": "time_bounded",
+    "asp_time_bounded_steps": {"curriculum.name": "asp", "curriculum.asp.alice_reward": "time_bounded",
                                "td3.train_freq": 1, "td3.train_freq_unit": "step", "env.dim": 2,
-                               "curriculum.stop": "head"},
+                               "curriculum.asp.stop": "head"},
     # the thesis's replay proposals (issue 20): prioritized replay with a recency bias, Alice's demonstrations
     # in their own buffer with the imitation loss and Q-filter; Bob's static update blocks
     "asp_per_recent_demo_qfilter": {
-        "curriculum.name": "asp", "curriculum.alice_reward": "sparse", "curriculum.demo_buffer": True,
-        "curriculum.demo_batch": 4, "curriculum.demo_buffer_size": 64, "td3.bc_coef": 1.0, "td3.per_alpha": 0.6,
+        "curriculum.name": "asp", "curriculum.asp.alice_reward": "sparse", "curriculum.asp.demo_buffer": True,
+        "curriculum.asp.demo_batch": 4, "curriculum.asp.demo_buffer_size": 64, "td3.bc_coef": 1.0, "td3.per_alpha": 0.6,
         "td3.per_recent": 0.25, "td3.per_recent_window": 50,
     },
     # several Alices kept apart by Stein variational policy gradient (issue 20), 2 slots each
-    "asp_svpg_2alices": {"curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.num_alices": 2,
-                         "curriculum.alices": "svpg", "curriculum.svpg_temperature": 0.5},
+    "asp_svpg_2alices": {"curriculum.name": "asp", "curriculum.asp.alice_reward": "time",
+                         "curriculum.asp.num_alices": 2, "curriculum.asp.alices": "svpg",
+                         "curriculum.asp.svpg_temperature": 0.5},
     # the thesis-faithful choices together (issue 18)
     "asp_faithful_window_bc_randgoal": {
-        "curriculum.name": "asp", "curriculum.alice_reward": "time", "curriculum.dynamic_window": True,
-        "curriculum.behaviour_cloning": True, "curriculum.random_goal_every": 3, "curriculum.hindsight": True,
-        "curriculum.alice_updates": "episode", "curriculum.window_per": "seed", "curriculum.stop_step": "dropped",
-        "curriculum.her_terminal": "stored", "ppo.shared_trunk": True, "ppo.num_minibatches": 2,
+        "curriculum.name": "asp", "curriculum.asp.alice_reward": "time", "curriculum.asp.dynamic_window": True,
+        "curriculum.asp.behaviour_cloning": True, "curriculum.asp.random_goal_every": 3, "curriculum.hindsight": True,
+        "curriculum.asp.alice_updates": "episode", "curriculum.asp.window_per": "seed",
+        "curriculum.asp.stop_step": "dropped",
+        "curriculum.her.terminal": "stored", "ppo.shared_trunk": True, "ppo.num_minibatches": 2,
     },
 }
 
@@ -77,8 +79,8 @@ def assert_like_reference(name: str, rows: list[dict]) -> None:
     bench/teacher_metrics.py), to rtol 1e-5, where the CPU model is the reference's (float results of
     other CPUs differ in the last bits, and 16 episodes of training amplify them)."""
     ref = json.loads(REFERENCE.read_text())
-    if ref["cpu"] != cpu_model() or name in NOT_COMPARED:
-        return
+    if ref["cpu"] != cpu_model() or name in NOT_COMPARED or name not in ref["variants"]:
+        return  # (a teacher added since has no values from before)
     want = ref["variants"][name]
     assert len(rows) == len(want)
     for got, exp in zip(rows, want, strict=True):
@@ -106,13 +108,13 @@ def test_every_curriculum_variant_runs(tmp_path, name):
     assert list(cur["episode"]) == list(range(8, 16))
     if cfg.curriculum.name == "asp":
         assert all(float(r["alice_ep_len"]) >= 0 for r in rows)
-        if cfg.curriculum.random_goal_every:
+        if cfg.curriculum.asp.random_goal_every:
             # episodes 9..16 (1-based): every k-th gets a random goal (k = 2: the even ones)
-            k = cfg.curriculum.random_goal_every
+            k = cfg.curriculum.asp.random_goal_every
             np.testing.assert_array_equal(cur["from_alice"][0], [(e + 1) % k != 0 for e in range(8, 16)])
         else:
             assert cur["from_alice"].all()
-        if cfg.curriculum.dynamic_window:
+        if cfg.curriculum.asp.dynamic_window:
             w = float(rows[-1]["alice_window"])
             assert 1.0 <= w <= cfg.ppo.max_steps
     elif cfg.curriculum.name in ("vds", "mega"):
@@ -166,6 +168,63 @@ def test_demo_rows_come_last_once_alice_has_demonstrated_and_updates_write_prior
     leaves = np.asarray(st.buffer.priority.nodes[2**st.buffer.priority.tree_depth - 1:])[: int(st.buffer.size)]
     assert int(m["td3_updates"]) > 0 and np.any(leaves != leaves.max())  # updates wrote TD-error priorities
     assert np.isfinite(float(m["td3_bc_loss"])) and 0.0 <= float(m["td3_q_filter_kept"]) <= 1.0
+
+
+def test_asp_reset_restarts_every_alice_every_k_iterations():
+    """Issue 40's periodic reset: Alice's PPO step counter runs 1, then 0 after the 2nd iteration (fresh
+    parameters), with ``alice_resets`` 0 then 1; her parameters after the reset differ from before it."""
+    prog = Program.build(tiny(**{"curriculum.name": "asp_reset", "curriculum.asp_reset.alice_reward": "time",
+                                 "curriculum.asp_reset.reset_every": 2}))
+    st = jax.jit(prog.init)(np.int32(0))
+    step = jax.jit(prog.iteration)
+    st, m1 = step(st)
+    before = st.teacher.alices.params
+    st, m2 = step(st)
+    assert int(st.teacher.alices.step[0]) == 0
+    assert (float(m1["alice_resets"]), float(m2["alice_resets"])) == (0.0, 1.0)
+    after = jax.tree.leaves(st.teacher.alices.params)
+    assert any(bool(jnp.any(a != b)) for a, b in zip(jax.tree.leaves(before), after, strict=True))
+    st, _ = step(st)
+    assert int(st.teacher.alices.step[0]) == 1
+
+
+def test_asp_curious_bonus_is_its_forward_models_error_and_the_model_learns():
+    """Issue 40's curiosity-driven Alice: the iteration's mean bonus per move is bonus_coef x the model's
+    loss on those moves before its step (the same error), and the loss falls as the model trains."""
+    prog = Program.build(tiny(**{"curriculum.name": "asp_curious", "curriculum.asp_curious.alice_reward": "time",
+                                 "curriculum.asp_curious.bonus_coef": 0.5, "curriculum.asp_curious.model_lr": 0.01}))
+    st = jax.jit(prog.init)(np.int32(0))
+    step = jax.jit(prog.iteration)
+    losses = []
+    for _ in range(8):
+        st, m = step(st)
+        assert float(m["curiosity_bonus"]) == pytest.approx(0.5 * float(m["curiosity_loss"]), rel=1e-5)
+        losses.append(float(m["curiosity_loss"]))
+    assert losses[-1] < 0.8 * losses[0]  # (0.65 x on the AMD EPYC; Alice's moves change between iterations)
+
+
+def test_asp_past_plays_past_alices_and_scores_against_past_bobs():
+    """Issue 40's past opponents, every slot past after the first snapshot: iteration 1 is ASP and snapshots
+    the updated Alice; in iteration 2 no slot is the current Alice's (left out of her update) and every
+    Alice reward is a past Bob's, whose episodes count as the teacher's env steps."""
+    prog = Program.build(tiny(**{"curriculum.name": "asp_past", "curriculum.asp_past.alice_reward": "time",
+                                 "curriculum.asp_past.snapshot_every": 1, "curriculum.asp_past.pool_size": 2,
+                                 "curriculum.asp_past.past_alice_share": 1.0,
+                                 "curriculum.asp_past.past_bob_share": 1.0}))
+    st = jax.jit(prog.init)(np.int32(0))
+    step = jax.jit(prog.iteration)
+    st, m1 = step(st)
+    assert bool(m1["from_alice"].all()) and float(m1["past_bob_slots"]) == 0.0 and int(st.teacher.snapshots) == 1
+    for pool, now in zip(jax.tree.leaves(st.teacher.alice_pool.params), jax.tree.leaves(st.teacher.alices.params),
+                         strict=True):
+        np.testing.assert_array_equal(pool[0], now[0])
+    steps_before = int(st.teacher.env_steps)
+    st, m2 = step(st)
+    assert not bool(m2["from_alice"].any()) and float(m2["past_bob_slots"]) == 1.0
+    assert int(st.teacher.env_steps) > steps_before  # the past Bobs' episodes (Alice's own moves: none counted)
+    assert int(st.teacher.snapshots) == 2
+    with pytest.raises(C.ConfigError, match="asp_past.num_alices = 2"):
+        tiny(**{"curriculum.name": "asp_past", "curriculum.asp_past.num_alices": 2})
 
 
 def test_the_program_holds_bob_his_replay_and_an_opaque_teacher_state():

@@ -44,29 +44,32 @@ from flax import struct
 
 from asp_jax.agents import common
 from asp_jax.agents.networks import ActorCritic
+from asp_jax.config import PPOConfig
+
+_D = PPOConfig()  # the defaults live in the config (Table 6.1), here as everywhere
 
 
 @struct.dataclass
 class PPOHyper:
-    lr: Any = 3e-4
-    clip_eps: Any = 0.2
-    max_grad_norm: Any = 0.5
-    gamma: Any = 0.99
-    gae_lambda: Any = 0.95
-    vf_coef: Any = 0.5
-    ent_coef: Any = 0.0
+    lr: Any = _D.lr
+    clip_eps: Any = _D.clip_eps
+    max_grad_norm: Any = _D.max_grad_norm
+    gamma: Any = _D.gamma
+    gae_lambda: Any = _D.gae_lambda
+    vf_coef: Any = _D.vf_coef
+    ent_coef: Any = _D.ent_coef
 
 
 @dataclass(frozen=True)
 class PPOSpec:
     obs_dim: int
     action_dim: int
-    hidden: int = 64
-    layers: int = 2
-    epochs: int = 10
-    num_minibatches: int = 1
-    normalize_advantages: bool = True
-    shared_trunk: bool = False
+    hidden: int = _D.hidden
+    layers: int = _D.layers
+    epochs: int = _D.epochs
+    num_minibatches: int = _D.num_minibatches
+    normalize_advantages: bool = _D.normalize_advantages
+    shared_trunk: bool = _D.shared_trunk
     defaults: PPOHyper = field(default_factory=PPOHyper)
 
     @property

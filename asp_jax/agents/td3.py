@@ -46,6 +46,9 @@ from flax import struct
 from asp_jax import replay
 from asp_jax.agents import common
 from asp_jax.agents.networks import Actor, Critic
+from asp_jax.config import TD3Config
+
+_D = TD3Config()  # the defaults live in the config (Table 6.1), here as everywhere
 
 
 @struct.dataclass
@@ -65,30 +68,30 @@ OPTIONAL_FIELDS = ("weight", "demo")
 
 @struct.dataclass
 class TD3Hyper:
-    actor_lr: Any = 1e-4
-    critic_lr: Any = 1e-3
-    gamma: Any = 0.99
-    tau: Any = 0.005
-    expl_noise: Any = 0.1
-    target_noise: Any = 0.2
-    target_noise_clip: Any = 0.5
-    max_grad_norm: Any = 0.0
-    action_l2: Any = 0.0
+    actor_lr: Any = _D.actor_lr
+    critic_lr: Any = _D.critic_lr
+    gamma: Any = _D.gamma
+    tau: Any = _D.tau
+    expl_noise: Any = _D.expl_noise
+    target_noise: Any = _D.target_noise
+    target_noise_clip: Any = _D.target_noise_clip
+    max_grad_norm: Any = _D.max_grad_norm
+    action_l2: Any = _D.action_l2
 
 
 @dataclass(frozen=True)
 class TD3Spec:
     obs_dim: int
     action_dim: int
-    hidden: int = 128
-    layers: int = 2
-    batch_size: int = 128
-    policy_delay: int = 2
-    num_critics: int = 2
-    target_smoothing: bool = True
-    uniform_target_noise: bool = False
-    bc_coef: float = 0.0  # static, so checkpoints of runs before it restore (TD3Hyper's leaves are unchanged)
-    q_filter: bool = True
+    hidden: int = _D.hidden
+    layers: int = _D.layers
+    batch_size: int = _D.batch_size
+    policy_delay: int = _D.policy_delay
+    num_critics: int = 2  # 1 for DDPG (td3.algo)
+    target_smoothing: bool = True  # False for DDPG
+    uniform_target_noise: bool = _D.uniform_target_noise
+    bc_coef: float = _D.bc_coef  # static, so checkpoints of runs before it restore (TD3Hyper's leaves are unchanged)
+    q_filter: bool = _D.q_filter
     defaults: TD3Hyper = field(default_factory=TD3Hyper)
 
     @property

@@ -20,7 +20,7 @@ so a new teacher overrides only what it changes. The hooks, in the order an iter
   holds scalars named in ``columns``.
 - ``minibatch(state, buffer, idx, key) -> rows``: rows ``idx`` of Bob's replay as the minibatch of one
   update (the program draws ``idx``, uniformly or by priority: that is Bob's business); the base relabels
-  with HER under ``curriculum.hindsight``.
+  with HER (``curriculum.her``) where the teacher ``relabels`` or under ``curriculum.hindsight``.
 - ``extra(state, buffer, key) -> rows | None``: ``extra_rows`` more rows appended to each minibatch (ASP's
   demonstration buffer), with any per-row fields Bob's update reads (``demo``: the imitation mask;
   ``weight``: importance weights, 1 where absent).
@@ -31,7 +31,12 @@ integers in ``int_columns``), ``env_steps(state)`` (the teacher's own env steps,
 values of the teacher's traced hyperparameters) and ``show(state, home, key)`` (one proposal from the home
 pose for ``asp-jax render``).
 
-A new teacher is one module with a subclass and one line in ``asp_jax.curricula.TEACHERS``
+The config: a teacher's own options are the frozen dataclass ``options``, its YAML section
+``curriculum.<name>`` (``config.option`` fields; the teacher reads them as ``self.opts``), cross-checked by
+``check(cfg, source)``; ``relabels`` says it reads ``curriculum.her``. ``asp_jax.curricula.register``
+records them in ``config.TEACHER_SCHEMAS``, so a section of another teacher is refused in one line.
+
+A new teacher is one module with a subclass and one line in ``asp_jax.curricula``'s built-ins
 (README, "Add a teacher").
 """
 
@@ -43,12 +48,16 @@ import jax
 import jax.numpy as jnp
 
 from asp_jax import hindsight, replay
+from asp_jax.config import ConfigError
 
 
 class Teacher:
     """Random goals, and the interface every teacher implements (see the module docstring)."""
 
     name: ClassVar[str] = "random"
+    options: ClassVar[type | None] = None  # its config section curriculum.<name>: a frozen dataclass (config.option)
+    relabels: ClassVar[bool] = False  # Bob's minibatches are always HER-relabelled (curriculum.her applies)
+    moved: ClassVar[dict[str, str]] = {}  # flat curriculum key before issue 38 -> field of options (config --migrate)
     columns: ClassVar[tuple[str, ...]] = ()  # learn()'s metrics, averaged over a chunk into metrics.csv
     int_columns: ClassVar[tuple[str, ...]] = ()  # counters(state), one integer per chunk
     extra_rows: int = 0  # rows extra() appends to each of Bob's minibatches
@@ -56,6 +65,16 @@ class Teacher:
     def __init__(self, cfg, env, bob_spec):
         self.cfg, self.env, self.bob_spec = cfg, env, bob_spec
         self.num_envs = cfg.train.num_envs
+        given = cfg.curriculum.options
+        self.opts = given if given is not None else (self.options() if self.options else None)  # its section
+
+    @staticmethod
+    def check(cfg, source: str) -> None:
+        """The config's cross-checks that concern this teacher; raises ``config.ConfigError`` in one line. A
+        teacher without demonstration rows refuses Bob's imitation loss, which would read none."""
+        if cfg.td3.bc_coef > 0:
+            raise ConfigError(f"{source}: td3.bc_coef = {cfg.td3.bc_coef}: the imitation loss needs demonstrations, "
+                              f"which teacher {cfg.curriculum.name!r} does not give (curriculum.asp.demo_buffer does)")
 
     # -- the iteration's hooks ------------------------------------------------------------------------
     def init(self, key: jax.Array) -> Any:
@@ -71,8 +90,8 @@ class Teacher:
         return state, buffer, {}
 
     def minibatch(self, state, buffer, idx: jax.Array, key: jax.Array) -> dict:
-        if self.cfg.curriculum.hindsight:
-            return hindsight.minibatch(self.cfg.curriculum, self.env, buffer, idx, key)
+        if self.relabels or self.cfg.curriculum.hindsight:
+            return hindsight.minibatch(self.cfg.curriculum.her, self.env, buffer, idx, key)
         return replay.gather(buffer, idx)
 
     def extra(self, state, buffer, key: jax.Array) -> dict | None:

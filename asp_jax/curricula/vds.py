@@ -1,7 +1,7 @@
 """Value-disagreement sampling (VDS; Zhang, Abbeel & Pinto 2020), a goal teacher of the literature to set
 against ASP (issue 20): Bob's goals are drawn where his critics disagree about the value.
 
-Each slot draws ``curriculum.vds_candidates`` goals from the target goal space and scores each by the
+Each slot draws ``curriculum.vds.candidates`` goals from the target goal space and scores each by the
 disagreement of Bob's critic ensemble (TD3's twin critics) at his initial state and his own action,
 ``std_i Q_i(s0 || g, mu(s0 || g))``; the slot's goal is drawn with probability proportional to the
 score (uniformly when every score is 0). The teacher has no learner: Bob's critics, trained anyway,
@@ -13,11 +13,21 @@ Bob's minibatches are as under random goals (``curricula.base``; relabelled with
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import jax
 import jax.numpy as jnp
 
 from asp_jax.agents import td3
+from asp_jax.config import ConfigError, option
 from asp_jax.curricula.base import Teacher
+
+
+@dataclass(frozen=True)
+class VDSConfig:
+    """``curriculum.vds``."""
+
+    candidates: int = option(64, lo=1, doc="target-space goals scored per slot by Bob's critic disagreement")
 
 
 def disagreement(spec, bob, obs: jax.Array, goals: jax.Array) -> jax.Array:
@@ -36,9 +46,18 @@ def choose(key: jax.Array, score: jax.Array) -> jax.Array:
 
 class VDS(Teacher):
     name = "vds"
+    options = VDSConfig
+    moved = {"vds_candidates": "candidates"}
+
+    @staticmethod
+    def check(cfg, source: str) -> None:
+        Teacher.check(cfg, source)
+        if cfg.td3.algo != "td3":
+            raise ConfigError(f"{source}: curriculum.name = 'vds' scores goals by the disagreement of TD3's twin "
+                              f"critics; td3.algo = {cfg.td3.algo!r} has one critic")
 
     def propose(self, state, bob, buffer, inits, random_goals, reset_keys, key):
-        env, B, n = self.env, self.num_envs, self.cfg.curriculum.vds_candidates
+        env, B, n = self.env, self.num_envs, self.opts.candidates
         s0 = jax.vmap(lambda k, q, g: env.reset(k, init=q, goal=g))(reset_keys, inits, random_goals)
 
         def one(obs, k):

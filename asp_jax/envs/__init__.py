@@ -12,11 +12,13 @@ from typing import Any
 
 from asp_jax import config
 from asp_jax.envs.base import GoalEnv, State
+from asp_jax.envs.maze import PointMaze
 from asp_jax.envs.pendulum import Pendulum
 from asp_jax.envs.pointmass import PointMass
 from asp_jax.envs.ur3e import UR3e
 
-_REGISTRY: dict[str, Callable[..., Any]] = {"pointmass": PointMass, "pendulum": Pendulum, "ur3e": UR3e}
+_REGISTRY: dict[str, Callable[..., Any]] = {"pointmass": PointMass, "maze": PointMaze, "pendulum": Pendulum,
+                                            "ur3e": UR3e}
 
 
 def register(name: str, factory: Callable[..., Any]) -> None:
@@ -28,6 +30,12 @@ def register(name: str, factory: Callable[..., Any]) -> None:
 
 def names() -> list[str]:
     return sorted(_REGISTRY)
+
+
+def eval_columns() -> tuple[str, ...]:
+    """The evaluation columns registered envs declare (``eval_columns``, the names their ``eval_metrics``
+    return), for readers of metrics.csv."""
+    return tuple(dict.fromkeys(c for f in _REGISTRY.values() for c in getattr(f, "eval_columns", ())))
 
 
 def make(name: str, **overrides: Any):
@@ -51,4 +59,4 @@ def make_from_config(env_cfg) -> Any:
     return _REGISTRY[env_cfg.name](**kwargs)
 
 
-__all__ = ["GoalEnv", "State", "make", "make_from_config", "names", "register"]
+__all__ = ["GoalEnv", "State", "eval_columns", "make", "make_from_config", "names", "register"]

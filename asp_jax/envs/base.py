@@ -24,9 +24,25 @@ from typing import Protocol, runtime_checkable
 
 import jax
 import jax.numpy as jnp
-from brax.envs.base import State
+from brax.envs.base import Env, State
 
-__all__ = ["GoalEnv", "State", "sanitize_action", "flag_nan"]
+__all__ = ["GoalEnv", "JaxEnv", "State", "sanitize_action", "flag_nan"]
+
+
+class JaxEnv(Env):
+    """A Brax ``Env`` stepped in plain JAX (no physics pipeline), its sizes from ``obs_dim`` and ``action_dim``."""
+
+    @property
+    def observation_size(self) -> int:
+        return self.obs_dim
+
+    @property
+    def action_size(self) -> int:
+        return self.action_dim
+
+    @property
+    def backend(self) -> str:
+        return "jax"
 
 
 @runtime_checkable

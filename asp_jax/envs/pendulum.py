@@ -20,9 +20,8 @@ import math
 
 import jax
 import jax.numpy as jnp
-from brax.envs.base import Env
 
-from asp_jax.envs.base import State, flag_nan, sanitize_action
+from asp_jax.envs.base import JaxEnv, State, flag_nan, sanitize_action
 
 MAX_SPEED = 8.0
 MAX_TORQUE = 2.0
@@ -36,7 +35,7 @@ def angle_normalize(x: jax.Array) -> jax.Array:
     return ((x + math.pi) % (2 * math.pi)) - math.pi
 
 
-class Pendulum(Env):
+class Pendulum(JaxEnv):
     obs_dim = 3
     action_dim = 1
     init_dim = 2
@@ -44,18 +43,6 @@ class Pendulum(Env):
     def __init__(self, g: float = 10.0):
         self.g = float(g)
         self.max_action = MAX_TORQUE
-
-    @property
-    def observation_size(self) -> int:
-        return self.obs_dim
-
-    @property
-    def action_size(self) -> int:
-        return self.action_dim
-
-    @property
-    def backend(self) -> str:
-        return "jax"
 
     def sample_init(self, key: jax.Array) -> jax.Array:
         high = jnp.array([math.pi, 1.0], jnp.float32)

@@ -10,15 +10,14 @@ from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
-from brax.envs.base import Env
 
-from asp_jax.envs.base import State, flag_nan, sanitize_action
+from asp_jax.envs.base import JaxEnv, State, flag_nan, sanitize_action
 
 BOUND = 1.5
 MAX_ACTION = 0.05
 
 
-class PointMass(Env):
+class PointMass(JaxEnv):
     def __init__(self, dim: int = 2, init: str = "home", success_radius: float = 0.05, reward: str = "sparse"):
         if dim not in (1, 2):
             raise ValueError(f"pointmass dim must be 1 or 2, got {dim}")
@@ -31,19 +30,6 @@ class PointMass(Env):
         self.success_radius = float(success_radius)
         self.obs_dim = self.goal_dim = self.action_dim = self.init_dim = dim
         self.max_action = MAX_ACTION
-
-    # -- Brax Env interface -----------------------------------------------------------------------
-    @property
-    def observation_size(self) -> int:
-        return self.obs_dim
-
-    @property
-    def action_size(self) -> int:
-        return self.action_dim
-
-    @property
-    def backend(self) -> str:
-        return "jax"
 
     def reset(self, key: jax.Array, init: jax.Array | None = None, goal: jax.Array | None = None) -> State:
         k_init, k_goal = jax.random.split(key)

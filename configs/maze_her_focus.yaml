@@ -1,0 +1,13 @@
+# Issue 40 (c), a pre-registered row (docs/preregistration/maze.md): HER with goals weighted by Bob's recent failure per grid cell (curricula/her_focus.py, defaults).
+# Everything else is configs/maze_her.yaml: the same task, evaluation, length and Bob.
+name: maze_her_focus
+env: {name: maze, init: home}
+ppo: {max_steps: 200}
+td3: {actor_lr: 0.001, critic_lr: 0.001, expl_noise: 0.4, batch_size: 64, buffer_size: 1000000, gamma: 0.98,
+      policy_delay: 2, target_noise: 0.2, target_noise_clip: 0.5, hidden: 128, max_steps: 200,
+      train_freq: 20, train_freq_unit: episode}
+curriculum:
+  name: her_focus
+  her: {strategy: future, k: 4}
+  her_focus: {candidates: 8, floor: 0.2, decay: 0.9}
+train: {episodes: 2000, num_envs: 20, seeds: 5, eval_every: 100, eval_goals: 50}
