@@ -132,6 +132,11 @@ class EnvConfig:
         "spherical", doc="ur3e goal sampler (eq. 4.3) or uniform in volume", choices=("spherical", "uniform")
     )
     success_radius: float = _f(0.05, doc="goal reached within this distance", lo=0.0, lo_open=True)
+    hard_region: str = _f(
+        "none", choices=("none", "shelf"),
+        doc="ur3e: a hard subspace to evaluate on (issue 40 (b)): shelf = table height, 0.45-0.60 m out "
+            "(a fixed evaluation set, 20 % on it; eval_success_hard/easy)",
+    )
     physics: str = _f(
         "fast", choices=("mjx", "fast"),
         doc="ur3e: fast = 9 of 10 substeps by a chain solver equal to MJX's step to float32 (2-3x faster on CPU); "

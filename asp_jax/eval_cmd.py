@@ -19,16 +19,18 @@ from asp_jax import rundir, train
 from asp_jax.agents import td3
 from asp_jax.envs import make_from_config
 from asp_jax.errors import UserError
-from asp_jax.evaluate import eval_key, evaluate_bob
+from asp_jax.evaluate import eval_key, evaluate_bob, fixed_goals
 from asp_jax.files import atomic_write_json
 
 
 def _env_variants(cfg) -> list[tuple[str, object]]:
     """(sampler label, env) for each goal sampler the env has."""
+    env = make_from_config(cfg.env)
+    if fixed_goals(env, 1) is not None:  # the task's fixed set (the maze's, the UR3e shelf's)
+        return [("fixed", env)]
     if cfg.env.name == "ur3e":
         return [(s, make_from_config(dataclasses.replace(cfg.env, goal_sampler=s))) for s in ("spherical", "uniform")]
-    env = make_from_config(cfg.env)
-    return [("fixed" if hasattr(env, "evaluation_goals") else "uniform", env)]  # the maze's fixed set
+    return [("uniform", env)]
 
 
 def evaluate_run(run_dir, goals: int = 20) -> dict:

@@ -23,6 +23,11 @@ def eval_key(seed: jax.Array | int, index: jax.Array | int) -> jax.Array:
     return jax.random.fold_in(jax.random.fold_in(jax.random.PRNGKey(seed), EVAL_STREAM), index)
 
 
+def fixed_goals(env, n: int):
+    """The env's fixed evaluation goals [n, goal_dim] (``evaluation_goals``), or None where it has none."""
+    return env.evaluation_goals(n) if hasattr(env, "evaluation_goals") else None
+
+
 def evaluate_bob(
     env, policy: Callable[[jax.Array], jax.Array], key: jax.Array, n_goals: int, horizon: int,
     init: str = "home",
@@ -33,11 +38,10 @@ def evaluate_bob(
     ``2 sqrt(action_dim)``): how shaky Bob's motion is (thesis §7.3.2 on BC). NaN if no episode took two
     steps. An env with ``eval_metrics(goals [N, goal_dim], success [N]) -> {name: scalar}`` adds its own
     (e.g. success on a harder part of the goal space), written to metrics.csv as ``eval_<name>``; one with
-    ``evaluation_goals(n) -> [n, goal_dim]`` is evaluated on those goals instead of random target goals."""
+    ``evaluation_goals(n) -> [n, goal_dim]`` (or None) is evaluated on those goals instead of random target goals."""
     k_goal, k_init, k_reset = jax.random.split(key, 3)
-    if hasattr(env, "evaluation_goals"):  # the task's fixed evaluation set (the maze's, stratified by subspace)
-        goals = env.evaluation_goals(n_goals)
-    else:
+    goals = fixed_goals(env, n_goals)  # the task's fixed set (the maze's, stratified by subspace), if any
+    if goals is None:
         goals = jax.vmap(env.sample_goal)(jax.random.split(k_goal, n_goals))
     if init == "home":
         inits = jnp.broadcast_to(env.home_init(), (n_goals, env.init_dim))

@@ -24,7 +24,8 @@ become 0 (NaN) or the nearest bound (inf), the step gets reward 0 and ends the e
 ends the episode. ``info["is_success"]`` is never True on such a step.
 
 Registered ids (``import asp_jax.gym``): ``asp_jax/UR3eReach-v0`` (sparse), ``asp_jax/UR3eReachDense-v0``,
-``asp_jax/UR3eReachRandomInit-v0`` (sparse, random initial joint angles), ``asp_jax/PointMass1D-v0``,
+``asp_jax/UR3eReachRandomInit-v0`` (sparse, random initial joint angles), ``asp_jax/UR3eShelf-v0`` (sparse,
+uniform goals, the shelf of issue 40 (b): ``evaluation_goals``, ``info["hard_goal"]``), ``asp_jax/PointMass1D-v0``,
 ``asp_jax/PointMass2D-v0``, ``asp_jax/PointMaze-v0``. UR3e episodes last at most 150 decisions (15 s; the
 thesis's Bob limit is 150 or 200, Table 7.1), point mass episodes 100, maze episodes 200.
 """
@@ -105,9 +106,11 @@ class UR3eReachEnv(GoalEnv):
     metadata = {"render_modes": []}
 
     def __init__(self, reward: str = "sparse", init: str = "home", goal_sampler: str = "spherical",
-                 success_radius: float = task.SUCCESS_RADIUS, model_path: str | None = None):
-        task.validate_options(reward, init, goal_sampler, success_radius)
+                 success_radius: float = task.SUCCESS_RADIUS, model_path: str | None = None,
+                 hard_region: str = "none"):
+        task.validate_options(reward, init, goal_sampler, success_radius, hard_region)
         self.reward_type, self.init, self.goal_sampler = reward, init, goal_sampler
+        self.hard_region = hard_region
         self.success_radius = float(success_radius)
         self.model = mujoco.MjModel.from_xml_path(str(model_path or task.model_path()))
         if abs(self.model.opt.timestep - task.TIMESTEP) > 1e-12:
@@ -187,6 +190,10 @@ class UR3eReachEnv(GoalEnv):
     def goal(self) -> np.ndarray:
         return self._goal.copy()
 
+    def evaluation_goals(self, n: int) -> np.ndarray | None:
+        """The shelf task's fixed evaluation goals (as the MJX env's), or None without a hard region."""
+        return None if self.hard_region == "none" else task.evaluation_goals(n)
+
     # -- internals ----------------------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
         d = self.data
@@ -199,7 +206,10 @@ class UR3eReachEnv(GoalEnv):
 
     def _info(self, success: bool, nan: bool) -> dict:
         dist = float(task.distance(self._obs[task.OBS_EE], self._goal))
-        return {"is_success": bool(success), "nan": bool(nan), "distance": dist}
+        info = {"is_success": bool(success), "nan": bool(nan), "distance": dist}
+        if self.hard_region != "none":
+            info["hard_goal"] = bool(task.is_hard(self._goal))
+        return info
 
 
 class PointMassEnv(GoalEnv):
@@ -322,6 +332,9 @@ ENV_IDS = {
     "asp_jax/UR3eReachDense-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "dense"}, UR3E_MAX_EPISODE_STEPS),
     "asp_jax/UR3eReachRandomInit-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "sparse", "init": "random"},
                                        UR3E_MAX_EPISODE_STEPS),
+    "asp_jax/UR3eShelf-v0": ("asp_jax.gym:UR3eReachEnv",
+                             {"reward": "sparse", "goal_sampler": "uniform", "hard_region": "shelf"},
+                             UR3E_MAX_EPISODE_STEPS),
     "asp_jax/PointMass1D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 1}, POINTMASS_MAX_EPISODE_STEPS),
     "asp_jax/PointMass2D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 2}, POINTMASS_MAX_EPISODE_STEPS),
     "asp_jax/PointMaze-v0": ("asp_jax.gym:PointMazeEnv", {}, MAZE_MAX_EPISODE_STEPS),

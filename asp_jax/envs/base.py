@@ -26,7 +26,7 @@ import jax
 import jax.numpy as jnp
 from brax.envs.base import Env, State
 
-__all__ = ["GoalEnv", "JaxEnv", "State", "sanitize_action", "flag_nan"]
+__all__ = ["SUBSPACE_COLUMNS", "GoalEnv", "JaxEnv", "State", "sanitize_action", "flag_nan", "subspace_success"]
 
 
 class JaxEnv(Env):
@@ -81,3 +81,13 @@ def sanitize_action(action: jax.Array, action_dim: int) -> tuple[jax.Array, jax.
 def flag_nan(obs: jax.Array) -> jax.Array:
     """True where an observation is no longer finite (diverged physics): the episode must end."""
     return jnp.any(~jnp.isfinite(obs))
+
+
+SUBSPACE_COLUMNS = ("success_hard", "success_easy")
+
+
+def subspace_success(hard: jax.Array, success: jax.Array) -> dict:
+    """Success rates on the hard goals and on the others (``hard``, ``success``: [N] bools): the
+    ``eval_metrics`` of a task with a hard subspace (metrics.csv: ``eval_success_hard``/``eval_success_easy``)."""
+    rate = lambda m: jnp.sum(success & m) / jnp.maximum(jnp.sum(m), 1)
+    return {"success_hard": rate(hard), "success_easy": rate(~hard)}

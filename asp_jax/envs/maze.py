@@ -12,12 +12,12 @@ import jax
 import jax.numpy as jnp
 
 from asp_jax.envs import maze_task as task
-from asp_jax.envs.base import JaxEnv, State, flag_nan, sanitize_action
+from asp_jax.envs.base import SUBSPACE_COLUMNS, JaxEnv, State, flag_nan, sanitize_action, subspace_success
 
 
 class PointMaze(JaxEnv):
     obs_dim = goal_dim = action_dim = init_dim = 2
-    eval_columns = ("success_hard", "success_easy")  # eval_metrics' names (metrics.csv: eval_<name>)
+    eval_columns = SUBSPACE_COLUMNS  # eval_metrics' names (metrics.csv: eval_<name>)
 
     def __init__(self, init: str = "home", reward: str = "sparse", success_radius: float = task.SUCCESS_RADIUS):
         if init not in ("home", "random"):
@@ -70,6 +70,4 @@ class PointMaze(JaxEnv):
         return jnp.asarray(task.evaluation_goals(n))
 
     def eval_metrics(self, goals: jax.Array, success: jax.Array) -> dict:
-        hard = task.is_hard(goals)
-        rate = lambda m: jnp.sum(success & m) / jnp.maximum(jnp.sum(m), 1)
-        return {"success_hard": rate(hard), "success_easy": rate(~hard)}
+        return subspace_success(task.is_hard(goals), success)

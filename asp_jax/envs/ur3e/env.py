@@ -26,6 +26,10 @@ NaN handling: a non-finite action is zeroed and clipped (``sanitize_action``) an
 a step whose physics turns non-finite keeps the previous (finite) physics state and observation and is
 flagged done, so NaNs never reach ``obs``, ``reward`` or the replay buffer.
 
+With ``hard_region="shelf"`` (issue 40 (b)) the task has a hard subspace, ``task.is_hard``: the trainer and
+``asp-jax eval`` then evaluate on its fixed set (``evaluation_goals``, 20 % on the shelf) and add success on
+and off the shelf (``eval_success_hard``/``eval_success_easy``); training goals stay the goal sampler's.
+
 ``State.done`` is float32 (1.0 = terminated), Brax's convention: its wrappers (EpisodeWrapper,
 AutoResetWrapper) and trainers mix it with float arrays and fail on a bool. Use ``info["success"] |
 info["nan"]`` (bools) or ``done.astype(bool)`` where a mask is needed.
@@ -42,7 +46,7 @@ from brax.envs import register_environment
 from brax.envs.base import PipelineEnv
 from brax.io import mjcf
 
-from asp_jax.envs.base import State, sanitize_action
+from asp_jax.envs.base import SUBSPACE_COLUMNS, State, sanitize_action, subspace_success
 from asp_jax.envs.ur3e import task
 from asp_jax.envs.ur3e.chain import ChainDynamics
 
@@ -58,6 +62,7 @@ class UR3e(PipelineEnv):
     goal_dim = task.GOAL_DIM
     action_dim = task.ACTION_DIM
     init_dim = task.INIT_DIM
+    eval_columns = SUBSPACE_COLUMNS  # with hard_region="shelf" (metrics.csv: eval_<name>)
 
     def __init__(
         self,
@@ -67,13 +72,15 @@ class UR3e(PipelineEnv):
         success_radius: float = task.SUCCESS_RADIUS,
         model_path: str | None = None,
         physics: str = "fast",
+        hard_region: str = "none",
     ):
-        task.validate_options(reward, init, goal_sampler, success_radius)
+        task.validate_options(reward, init, goal_sampler, success_radius, hard_region)
         if physics not in PHYSICS:
             raise ValueError(f"ur3e physics must be one of {PHYSICS}, got {physics!r}")
         self.physics = physics
         self.reward_type, self.init, self.goal_sampler = reward, init, goal_sampler
         self.success_radius = float(success_radius)
+        self.hard_region = hard_region
         mj = load_mj_model(model_path)
         if abs(mj.opt.timestep - task.TIMESTEP) > 1e-12:
             raise ValueError(f"ur3e model timestep {mj.opt.timestep} != {task.TIMESTEP}")
@@ -185,6 +192,14 @@ class UR3e(PipelineEnv):
 
     def home_init(self) -> jax.Array:
         return jnp.asarray(task.HOME)
+
+    # -- a hard subspace (issue 40 (b)): with hard_region="shelf", a fixed evaluation set and its columns --
+    def evaluation_goals(self, n: int) -> jax.Array | None:
+        """The shelf task's fixed goals (``task.evaluation_goals``); None (random target goals) without one."""
+        return None if self.hard_region == "none" else jnp.asarray(task.evaluation_goals(n))
+
+    def eval_metrics(self, goals: jax.Array, success: jax.Array) -> dict:
+        return {} if self.hard_region == "none" else subspace_success(task.is_hard(goals), success)
 
 
 register_environment("asp_jax_ur3e", UR3e)

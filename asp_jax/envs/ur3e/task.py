@@ -54,6 +54,7 @@ R_MIN, R_MAX = 0.1, 0.7
 SUCCESS_RADIUS = 0.05
 
 GOAL_SAMPLERS = ("spherical", "uniform")
+HARD_REGIONS = ("none", "shelf")
 REWARDS = ("dense", "sparse")
 INITS = ("home", "random")
 
@@ -148,6 +149,46 @@ def in_goal_space(g, tol: float = 1e-6):
     return (r >= R_MIN - tol) & (r <= R_MAX + tol) & (g[..., 1] >= -tol) & (g[..., 2] >= -tol)
 
 
+# -- the hard region (issue 40 (b)) ---------------------------------------------------------------
+# ``shelf``: a band at table height on the far side of the reach, 0.45 <= rho < 0.60 from the base axis
+# (rho = |(x, y)|) and z < 0.15: the arm stretched out and down, near the shoulder's 90 deg limit, far from
+# home (the arm up, the end effector at z = 0.69). Of 100,000 joint configurations drawn uniformly in
+# Table 4.1's ranges, 3.9 % put the end effector there; 10 % of the goal volume lies in it. Beyond it, at
+# table height (rho >= 0.60, z < 0.15: 8 % of the volume), some goals are out of reach (none of those
+# 100,000 within 5 cm where r > 0.64), so the evaluation leaves that rim out.
+SHELF_RHO = (0.45, 0.60)
+SHELF_Z = 0.15
+HARD_SHARE = 0.2  # of the evaluation goals
+EVAL_SEED = 40  # the NumPy seed of the fixed evaluation goals
+
+
+def is_hard(g):
+    """The subspace label of goals [..., 3]: on the shelf (used by the evaluation's columns only)."""
+    xp = _xp(g)
+    rho = xp.linalg.norm(g[..., :2], axis=-1)
+    return (rho >= SHELF_RHO[0]) & (rho < SHELF_RHO[1]) & (g[..., 2] < SHELF_Z)
+
+
+def _rim(g):
+    return (np.linalg.norm(g[..., :2], axis=-1) >= SHELF_RHO[1]) & (g[..., 2] < SHELF_Z)
+
+
+def evaluation_goals(n: int) -> np.ndarray:
+    """The fixed evaluation set [n, 3] of the ``shelf`` task: ``round(HARD_SHARE n)`` goals on the shelf
+    first, then goals off it and off the out-of-reach rim, each uniform in volume (``uniform_goal``), drawn
+    by rejection from ``EVAL_SEED``: the same goals for every seed, evaluation and run."""
+    rng = np.random.default_rng(EVAL_SEED)
+    n_hard = int(round(HARD_SHARE * n))
+    parts = []
+    for want_hard, count in ((True, n_hard), (False, n - n_hard)):
+        picked = np.zeros((0, GOAL_DIM))
+        while len(picked) < count:
+            g = uniform_goal(rng.random((256, GOAL_DIM)))
+            picked = np.concatenate([picked, g[is_hard(g) if want_hard else ~is_hard(g) & ~_rim(g)]])
+        parts.append(picked[:count])
+    return np.concatenate(parts).astype(np.float32)
+
+
 # -- rewards --------------------------------------------------------------------------------------
 def distance(achieved, desired):
     xp = _xp(achieved, desired)
@@ -170,7 +211,8 @@ def compute_reward(achieved, desired, reward: str, radius: float = SUCCESS_RADIU
     raise ValueError(f"ur3e reward must be one of {REWARDS}, got {reward!r}")
 
 
-def validate_options(reward: str, init: str, goal_sampler: str, success_radius: float) -> None:
+def validate_options(reward: str, init: str, goal_sampler: str, success_radius: float,
+                     hard_region: str = "none") -> None:
     if reward not in REWARDS:
         raise ValueError(f"ur3e reward must be one of {REWARDS}, got {reward!r}")
     if init not in INITS:
@@ -179,6 +221,8 @@ def validate_options(reward: str, init: str, goal_sampler: str, success_radius: 
         raise ValueError(f"ur3e goal_sampler must be one of {GOAL_SAMPLERS}, got {goal_sampler!r}")
     if not success_radius > 0:
         raise ValueError(f"ur3e success_radius must be > 0, got {success_radius!r}")
+    if hard_region not in HARD_REGIONS:
+        raise ValueError(f"ur3e hard_region must be one of {HARD_REGIONS}, got {hard_region!r}")
 
 
 # -- model file -----------------------------------------------------------------------------------
