@@ -133,9 +133,10 @@ class EnvConfig:
     )
     success_radius: float = _f(0.05, doc="goal reached within this distance", lo=0.0, lo_open=True)
     hard_region: str = _f(
-        "none", choices=("none", "shelf"),
-        doc="ur3e: a hard subspace to evaluate on (issue 40 (b)): shelf = table height, 0.45-0.60 m out "
-            "(a fixed evaluation set, 20 % on it; eval_success_hard/easy)",
+        "none", choices=("none", "near_base", "box"),
+        doc="ur3e: a hard subspace (issue 40): near_base = goals within 0.3 m of the base; box = inside an open "
+            "box on the table whose walls end an episode on contact (a fixed evaluation set, 20 % in it; "
+            "eval_success_hard/easy)",
     )
     physics: str = _f(
         "fast", choices=("mjx", "fast"),

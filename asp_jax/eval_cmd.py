@@ -26,7 +26,7 @@ from asp_jax.files import atomic_write_json
 def _env_variants(cfg) -> list[tuple[str, object]]:
     """(sampler label, env) for each goal sampler the env has."""
     env = make_from_config(cfg.env)
-    if fixed_goals(env, 1) is not None:  # the task's fixed set (the maze's, the UR3e shelf's)
+    if fixed_goals(env, 1) is not None:  # the task's fixed set (the maze's, the UR3e near-base task's)
         return [("fixed", env)]
     if cfg.env.name == "ur3e":
         return [(s, make_from_config(dataclasses.replace(cfg.env, goal_sampler=s))) for s in ("spherical", "uniform")]

@@ -24,10 +24,13 @@ become 0 (NaN) or the nearest bound (inf), the step gets reward 0 and ends the e
 ends the episode. ``info["is_success"]`` is never True on such a step.
 
 Registered ids (``import asp_jax.gym``): ``asp_jax/UR3eReach-v0`` (sparse), ``asp_jax/UR3eReachDense-v0``,
-``asp_jax/UR3eReachRandomInit-v0`` (sparse, random initial joint angles), ``asp_jax/UR3eShelf-v0`` (sparse,
-uniform goals, the shelf of issue 40 (b): ``evaluation_goals``, ``info["hard_goal"]``), ``asp_jax/PointMass1D-v0``,
-``asp_jax/PointMass2D-v0``, ``asp_jax/PointMaze-v0``. UR3e episodes last at most 150 decisions (15 s; the
-thesis's Bob limit is 150 or 200, Table 7.1), point mass episodes 100, maze episodes 200.
+``asp_jax/UR3eReachRandomInit-v0`` (sparse, random initial joint angles), ``asp_jax/UR3eNearBase-v0``
+(sparse, uniform goals, the near-base task of issue 40 (b): ``evaluation_goals``, ``info["hard_goal"]``),
+``asp_jax/UR3eBox-v0`` (the same with the open box of issue 40 (a): a wall touched ends the episode,
+``info["collision"]``),
+``asp_jax/PointMass1D-v0``, ``asp_jax/PointMass2D-v0``, ``asp_jax/PointMaze-v0``. UR3e episodes last at
+most 150 decisions (15 s; the thesis's Bob limit is 150 or 200, Table 7.1), point mass episodes 100, maze
+episodes 200.
 """
 
 from __future__ import annotations
@@ -121,6 +124,7 @@ class UR3eReachEnv(GoalEnv):
             raise ValueError("ur3e model: the 6 arm joints must come first and each joint have one actuator")
         self._fadr = np.array([int(m.jnt_qposadr[m.joint(n).id]) for n in task.FINGER_JOINTS])
         self._ee = m.site(task.EE_SITE).id
+        self._chain = ([m.body(n).id for n in task.CHAIN_BODIES], [m.site(n).id for n in task.CHAIN_SITES])
         self.data = mujoco.MjData(m)
         self._goal = np.zeros(task.GOAL_DIM, np.float32)
         self._obs = np.zeros(task.OBS_DIM, np.float32)
@@ -164,10 +168,13 @@ class UR3eReachEnv(GoalEnv):
         else:
             self._obs = obs
         nan = bad or diverged
+        collision = self._collides()
         achieved = self._obs[task.OBS_EE]
-        success = bool(task.is_success(achieved, self._goal, self.success_radius)) and not nan
+        success = bool(task.is_success(achieved, self._goal, self.success_radius)) and not nan and not collision
         reward = 0.0 if nan else float(self.compute_reward(achieved, self._goal, None))
-        return self._dict_obs(), reward, success or nan, False, self._info(success, nan)
+        if collision and self.reward_type == "sparse":
+            reward = 0.0
+        return self._dict_obs(), reward, success or nan or collision, False, self._info(success, nan, collision)
 
     # -- GoalEnv ------------------------------------------------------------------------------------
     def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray:
@@ -191,8 +198,8 @@ class UR3eReachEnv(GoalEnv):
         return self._goal.copy()
 
     def evaluation_goals(self, n: int) -> np.ndarray | None:
-        """The shelf task's fixed evaluation goals (as the MJX env's), or None without a hard region."""
-        return None if self.hard_region == "none" else task.evaluation_goals(n)
+        """The near-base task's fixed evaluation goals (as the MJX env's), or None without a hard region."""
+        return None if self.hard_region == "none" else task.evaluation_goals(n, self.hard_region)
 
     # -- internals ----------------------------------------------------------------------------------
     def _observe(self) -> np.ndarray:
@@ -204,11 +211,18 @@ class UR3eReachEnv(GoalEnv):
         return {"observation": self._obs.copy(), "achieved_goal": self._obs[task.OBS_EE].copy(),
                 "desired_goal": self._goal.copy()}
 
-    def _info(self, success: bool, nan: bool) -> dict:
+    def _collides(self) -> bool:
+        """The box task's check (as the MJX env's): a link's capsule touches a wall of the box."""
+        if self.hard_region != "box":
+            return False
+        chain = np.concatenate([self.data.xpos[self._chain[0]], self.data.site_xpos[self._chain[1]]])
+        return bool(task.links_hit_walls(chain.astype(np.float32)))
+
+    def _info(self, success: bool, nan: bool, collision: bool = False) -> dict:
         dist = float(task.distance(self._obs[task.OBS_EE], self._goal))
-        info = {"is_success": bool(success), "nan": bool(nan), "distance": dist}
+        info = {"is_success": bool(success), "nan": bool(nan), "distance": dist, "collision": bool(collision)}
         if self.hard_region != "none":
-            info["hard_goal"] = bool(task.is_hard(self._goal))
+            info["hard_goal"] = bool(task.is_hard(self._goal, self.hard_region))
         return info
 
 
@@ -332,9 +346,12 @@ ENV_IDS = {
     "asp_jax/UR3eReachDense-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "dense"}, UR3E_MAX_EPISODE_STEPS),
     "asp_jax/UR3eReachRandomInit-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "sparse", "init": "random"},
                                        UR3E_MAX_EPISODE_STEPS),
-    "asp_jax/UR3eShelf-v0": ("asp_jax.gym:UR3eReachEnv",
-                             {"reward": "sparse", "goal_sampler": "uniform", "hard_region": "shelf"},
-                             UR3E_MAX_EPISODE_STEPS),
+    "asp_jax/UR3eNearBase-v0": ("asp_jax.gym:UR3eReachEnv",
+                                {"reward": "sparse", "goal_sampler": "uniform", "hard_region": "near_base"},
+                                UR3E_MAX_EPISODE_STEPS),
+    "asp_jax/UR3eBox-v0": ("asp_jax.gym:UR3eReachEnv",
+                           {"reward": "sparse", "goal_sampler": "uniform", "hard_region": "box"},
+                           UR3E_MAX_EPISODE_STEPS),
     "asp_jax/PointMass1D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 1}, POINTMASS_MAX_EPISODE_STEPS),
     "asp_jax/PointMass2D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 2}, POINTMASS_MAX_EPISODE_STEPS),
     "asp_jax/PointMaze-v0": ("asp_jax.gym:PointMazeEnv", {}, MAZE_MAX_EPISODE_STEPS),

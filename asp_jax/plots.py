@@ -191,7 +191,7 @@ def _curve_figure(runs: list[Run], column: str, out: Path, *, title: str, ylabel
                   x: str = "episode", unit_interval: bool = False, extra: str | None = None,
                   extra_label: str = "") -> Path | None:
     """Mean ± std over seeds of ``column`` for every run with data; None when no run has any."""
-    have = [(i, r) for i, r in enumerate(runs) if np.isfinite(r.table[column]).any()]
+    have = [(i, r) for i, r in enumerate(runs) if column in r.table and np.isfinite(r.table[column]).any()]
     if not have:
         return None
     fig = Figure(figsize=(8.5, 5.2), layout="constrained")
@@ -382,7 +382,14 @@ def plot_runs(run_dirs: list[Path], out_dir: Path, *, curriculum_seed: int = 0,
         _curve_figure(runs, "goal_coverage", out_dir / "goal_coverage.png", x="env_steps", unit_interval=True,
                       title="Coverage of the target goal space by Bob's training goals (each evaluation period)",
                       ylabel="share of the grid's target cells holding a goal"),
+        _curve_figure(runs, "goal_entropy", out_dir / "goal_entropy.png", x="env_steps",
+                      title="Entropy of Bob's training goals over the target cells (each evaluation period)",
+                      ylabel="entropy of the goals' histogram (nats)"),
     ]
+    for sub, what in (("hard", "the hard subspace"), ("easy", "the rest of the goal space")):  # tasks with one
+        written.append(_curve_figure(runs, f"eval_success_{sub}", out_dir / f"eval_success_{sub}.png",
+                                     title=f"Evaluation success on {what} (the task's fixed goals, from home)",
+                                     ylabel="success rate (fraction of those goals reached)", unit_interval=True))
     for r in runs:
         written.append(curriculum_figure(r, out_dir / f"curriculum_{_slug(r.label)}.png",
                                          seed_index=curriculum_seed, frame_episodes=frame_episodes,

@@ -22,7 +22,7 @@ or when a row's data lacks its seeds or its episode.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +37,9 @@ REGISTRY = ROOT / "docs" / "results.yaml"
 RESULTS = ROOT / "docs" / "RESULTS.md"
 ENTRY_FIELDS = {"figure", "label", "config", "data", "episode", "seeds", "loop", "thesis", "covers", "verdict",
                 "note", "column", "last"}
+# a table: column (every row's metrics.csv column here), alternative (of its comparisons: two-sided, or
+# one-sided greater / less), only_compare (its comparisons without the rows, shown by another table)
+TABLE_FIELDS = {"title", "rows", "compare", "thesis", "file", "brief", "column", "alternative", "only_compare"}
 COLUMN = "eval_success"  # what a row gives unless its entry names another metrics.csv column
 
 
@@ -109,10 +112,19 @@ def load(path: Path = REGISTRY) -> Registry:
                                note=str(e.get("note", "")), column=column, last=last)
     tables = data.get("tables") or {}
     for name, t in tables.items():
-        for rid in (t or {}).get("rows", []):
+        t = t or {}
+        unknown = sorted(set(t) - TABLE_FIELDS)
+        if unknown:
+            _fail(path, f"table {name!r}: unknown field {unknown[0]!r}; fields: {', '.join(sorted(TABLE_FIELDS))}")
+        if "column" in t and t["column"] not in plots.table_columns():
+            _fail(path, f"table {name!r}: column {t['column']!r} is not a metrics.csv column")
+        if t.get("alternative", "two-sided") not in stats.ALTERNATIVES:
+            _fail(path, f"table {name!r}: alternative {t['alternative']!r}: expected one of "
+                        f"{', '.join(stats.ALTERNATIVES)}")
+        for rid in t.get("rows", []):
             if rid not in exps:
                 _fail(path, f"table {name!r}: row {rid!r} is not an experiment")
-        for pair in (t or {}).get("compare", []):
+        for pair in t.get("compare", []):
             if not (isinstance(pair, list) and len(pair) == 2 and all(p in t["rows"] for p in pair)):
                 _fail(path, f"table {name!r}: compare {pair!r}: expected [a, b], both rows of the table")
     return Registry(path, exps, {str(k): dict(v or {}) for k, v in tables.items()},
@@ -180,7 +192,14 @@ def _when(e: Entry, metric: bool) -> str:
     return f"{s}, {e.column.replace('_', ' ')}" if metric else s
 
 
-def render_table(reg: Registry, name: str, vals: dict[str, np.ndarray]) -> str:
+def table_entry(reg: Registry, table: str, rid: str) -> Entry:
+    """Experiment ``rid`` as table ``table`` shows it: with the table's ``column`` where it names one."""
+    column = reg.tables[table].get("column")
+    e = reg.experiments[rid]
+    return replace(e, column=str(column)) if column else e
+
+
+def render_table(reg: Registry, name: str, vals: dict[tuple[str, str], np.ndarray]) -> str:
     """One table's Markdown: a row per experiment, then its comparisons. A table with ``thesis: false``
     (rows beyond the thesis) has no thesis, reading or verdict columns; where its rows compare different
     columns of metrics.csv, each episode cell names its row's."""
@@ -190,15 +209,16 @@ def render_table(reg: Registry, name: str, vals: dict[str, np.ndarray]) -> str:
         lines += [str(t["title"]), ""]
     brief = bool(t.get("brief"))  # the README's: no per-seed values, IQM, loop or data
     thesis = t.get("thesis", True) is not False
-    rows = [reg.experiments[rid] for rid in t.get("rows", [])]
+    rows = [table_entry(reg, name, rid) for rid in t.get("rows", [])]
     mixed = any(e.column != COLUMN for e in rows)
     what = "mean [BCa 95 % CI]" if mixed else "eval success, mean [BCa 95 % CI]"
     head = (["thesis", "experiment", "thesis's reading", f"asp_jax: {what}", "episode", "verdict"] if brief else
             (["thesis", "experiment", "thesis's reading"] if thesis else ["experiment"])
             + [f"asp_jax: {what} (per seed)", "IQM", "episode", "loop"] + (["verdict"] if thesis else []) + ["data"])
-    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for e in rows:
-        v = vals[e.id]
+    if not t.get("only_compare"):
+        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for e in [] if t.get("only_compare") else rows:
+        v = vals[(e.id, e.column)]
         s = stats.summary(stats.finite(v))
         reading = str(e.thesis.get("reading", "–"))
         if e.thesis.get("section"):
@@ -214,11 +234,16 @@ def render_table(reg: Registry, name: str, vals: dict[str, np.ndarray]) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     pairs = t.get("compare") or []
     if pairs:
-        res = stats.compare([(reg.experiments[a].label, vals[a], reg.experiments[b].label, vals[b])
-                             for a, b in pairs])
+        ea = {e.id: e for e in rows}
+        alternative = t.get("alternative", "two-sided")
+        res = stats.compare([(ea[a].label, vals[(a, ea[a].column)], ea[b].label, vals[(b, ea[b].column)])
+                             for a, b in pairs], alternative=alternative)
         fmt = lambda x, f=".3f": format(x, f) if np.isfinite(x) else "–"
-        lines += ["", f"Comparisons: exact permutation test of the difference of means over seeds, Holm-corrected "
-                  f"over these {len(res)}; P(a > b) over seed pairs", "",
+        side = {"two-sided": "", "greater": " one-sided (H1: a above b, fixed in advance)",
+                "less": " one-sided (H1: a below b, fixed in advance)"}[alternative]
+        lines += [] if t.get("only_compare") else [""]
+        lines += [f"Comparisons: exact{side} permutation test of the difference of means over seeds, "
+                  f"Holm-corrected over these {len(res)}; P(a > b) over seed pairs", "",
                   "| a | b | a − b | p | p (Holm) | P(a > b) | verdict |", "|---|---|---|---|---|---|---|"]
         for c in res:
             lines.append(f"| {c['a']} | {c['b']} | {c['diff']:+.2f} | {fmt(c['p'])} | {fmt(c['p_holm'])} | "
@@ -230,9 +255,12 @@ def generate(reg: Registry, root: Path = ROOT) -> tuple[dict[str, str], list[str
     """(table name -> Markdown, problems of the data and of the required rows)."""
     vals, issues = {}, []
     used = {rid for t in reg.tables.values() for rid in t.get("rows", [])}
-    for rid in sorted(used):
-        vals[rid] = values(reg.experiments[rid], root)
-        issues += problems(reg.experiments[rid], vals[rid])
+    for name, t in reg.tables.items():
+        for rid in t.get("rows", []):
+            e = table_entry(reg, name, rid)
+            if (rid, e.column) not in vals:
+                vals[(rid, e.column)] = values(e, root)
+                issues += problems(e, vals[(rid, e.column)])
     covered = {c for e in reg.experiments.values() if e.id in used for c in (e.id, *e.covers)}
     issues += [f"required row {r!r}: no experiment in a table covers it, and it is not dropped (with a reason)"
                for r in reg.required if r not in covered and r not in reg.dropped]

@@ -18,6 +18,9 @@ LEVEL = 0.95
 RESAMPLES = 10_000
 
 
+ALTERNATIVES = ("two-sided", "greater", "less")
+
+
 def finite(x) -> np.ndarray:
     x = np.asarray(x, np.float64)
     return x[np.isfinite(x)]
@@ -45,13 +48,17 @@ def bootstrap_ci(x, level: float = LEVEL, seed: int = 0) -> tuple[float, float]:
     return float(lo), float(hi)
 
 
-def permutation_p(x, y) -> float:
-    """Exact two-sided permutation test of mean(x) - mean(y) over every split of the pooled values."""
+def permutation_p(x, y, alternative: str = "two-sided") -> float:
+    """Exact permutation test of mean(x) - mean(y) over every split of the pooled values: two-sided, or
+    one-sided, ``greater`` (H1: x above y; the share of splits whose difference is at least the observed)
+    or ``less`` (H1: x below y)."""
+    if alternative not in ALTERNATIVES:
+        raise ValueError(f"alternative must be one of {ALTERNATIVES}, got {alternative!r}")
     x, y = finite(x), finite(y)
     if len(x) < 2 or len(y) < 2:
         return float("nan")
     res = sps.permutation_test((x, y), lambda a, b, axis=-1: np.mean(a, axis=axis) - np.mean(b, axis=axis),
-                               permutation_type="independent", alternative="two-sided", n_resamples=np.inf,
+                               permutation_type="independent", alternative=alternative, n_resamples=np.inf,
                                vectorized=True)
     return float(min(1.0, res.pvalue))
 
@@ -87,14 +94,16 @@ def summary(x) -> dict:
             "values": [float(a) for a in v]}
 
 
-def compare(pairs: list[tuple[str, np.ndarray, str, np.ndarray]], alpha: float = 0.05) -> list[dict]:
-    """Each ``(label_a, a, label_b, b)``: the difference of means, the exact permutation p, its Holm-adjusted
-    p over all the pairs given, P(A > B), and a verdict: "A above B" / "A below B" where the adjusted p is
-    below ``alpha``, else "within noise"."""
+def compare(pairs: list[tuple[str, np.ndarray, str, np.ndarray]], alpha: float = 0.05,
+            alternative: str = "two-sided") -> list[dict]:
+    """Each ``(label_a, a, label_b, b)``: the difference of means, the exact permutation p (two-sided, or
+    one-sided: ``greater``, H1 a above b; ``less``, H1 a below b), its Holm-adjusted p over all the pairs
+    given, P(A > B), and a verdict: "A above B" / "A below B" where the adjusted p is below ``alpha``, else
+    "within noise"."""
     rows = []
     for la, a, lb, b in pairs:
         rows.append({"a": la, "b": lb, "diff": float(np.mean(finite(a)) - np.mean(finite(b))),
-                     "p": permutation_p(a, b), "p_improve": prob_improvement(a, b)})
+                     "p": permutation_p(a, b, alternative), "p_improve": prob_improvement(a, b)})
     for r, ph in zip(rows, holm([r["p"] for r in rows])):
         r["p_holm"] = float(ph)
         r["verdict"] = ("within noise" if not (ph < alpha) else
@@ -102,4 +111,4 @@ def compare(pairs: list[tuple[str, np.ndarray, str, np.ndarray]], alpha: float =
     return rows
 
 
-__all__ = ["bootstrap_ci", "compare", "holm", "iqm", "permutation_p", "prob_improvement", "summary"]
+__all__ = ["ALTERNATIVES", "bootstrap_ci", "compare", "holm", "iqm", "permutation_p", "prob_improvement", "summary"]

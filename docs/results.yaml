@@ -128,6 +128,47 @@ tables:
       - [her_fast_1000, ur3e_her_1000]
       - [her_fast_3000, ur3e_her_3000]
 
+  maze_hard:
+    title: "The U-maze (issue 40 (c), docs/preregistration/maze.md): success on the 10 hard evaluation goals at episode 2,000, one Bob, 5 seeds"
+    thesis: false
+    alternative: greater
+    rows: [maze_her, maze_her_focus, maze_random, maze_asp_her, maze_asp_4alices_her, maze_asp_bc_her, maze_vds_her, maze_mega_her, maze_asp_past_her, maze_asp_reset_her, maze_asp_curious_her]
+    compare:
+      - [maze_her_focus, maze_her]
+      - [maze_random, maze_her]
+      - [maze_asp_her, maze_her]
+      - [maze_asp_4alices_her, maze_her]
+      - [maze_asp_bc_her, maze_her]
+      - [maze_vds_her, maze_her]
+      - [maze_mega_her, maze_her]
+      - [maze_asp_past_her, maze_her]
+      - [maze_asp_reset_her, maze_her]
+      - [maze_asp_curious_her, maze_her]
+
+  maze_hard_below:
+    title: "The U-maze, hard goals: the pre-registration's mirrored tests (H1: the row below HER), the rows above"
+    thesis: false
+    only_compare: true
+    alternative: less
+    rows: [maze_her, maze_her_focus, maze_random, maze_asp_her, maze_asp_4alices_her, maze_asp_bc_her, maze_vds_her, maze_mega_her, maze_asp_past_her, maze_asp_reset_her, maze_asp_curious_her]
+    compare:
+      - [maze_her_focus, maze_her]
+      - [maze_random, maze_her]
+      - [maze_asp_her, maze_her]
+      - [maze_asp_4alices_her, maze_her]
+      - [maze_asp_bc_her, maze_her]
+      - [maze_vds_her, maze_her]
+      - [maze_mega_her, maze_her]
+      - [maze_asp_past_her, maze_her]
+      - [maze_asp_reset_her, maze_her]
+      - [maze_asp_curious_her, maze_her]
+
+  maze_easy:
+    title: "The U-maze: success on the 40 other evaluation goals at episode 2,000 (the pre-registration's guard: at most 0.05 below HER)"
+    thesis: false
+    column: eval_success_easy
+    rows: [maze_her, maze_her_focus, maze_random, maze_asp_her, maze_asp_4alices_her, maze_asp_bc_her, maze_vds_her, maze_mega_her, maze_asp_past_her, maze_asp_reset_her, maze_asp_curious_her]
+
 experiments:
   fig6.4_default:
     figure: "Fig. 6.4"
@@ -433,3 +474,27 @@ experiments:
                   data: [docs/data/ur3e_sparse_her_fast], episode: 3000, seeds: 5, verdict: "not in the thesis"}
   ur3e_her_3000: {figure: "Fig. 7.8", label: "Table 7.2's HER at 3,000", config: configs/ur3e_sparse_her.yaml,
                   data: [docs/data/ur3e_sparse_her], episode: 3000, seeds: 5, verdict: "not in the thesis"}
+
+  # issue 40 (c): the point-mass U-maze, pre-registered in docs/preregistration/maze.md (one Bob, 5 seeds x 2,000)
+  maze_her: {figure: "–", label: "maze: HER", config: "maze_her", data: [docs/data/maze_her_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  maze_her_focus: {figure: "–", label: "maze: HER + failure-weighted goals", config: "maze_her_focus", data: [docs/data/maze_her_focus_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  maze_random: {figure: "–", label: "maze: random goals", config: "maze_random", data: [docs/data/maze_random_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  maze_asp_her: {figure: "–", label: "maze: ASP + HER relabelling", config: "maze_asp_her", data: [docs/data/maze_asp_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  maze_asp_4alices_her: {figure: "–", label: "maze: four Alices + HER relabelling", config: "maze_asp_4alices_her", data: [docs/data/maze_asp_4alices_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  maze_asp_bc_her: {figure: "–", label: "maze: ASP + BC + HER relabelling", config: "maze_asp_bc_her", data: [docs/data/maze_asp_bc_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  maze_vds_her: {figure: "–", label: "maze: VDS + HER relabelling", config: "maze_vds_her", data: [docs/data/maze_vds_her_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  maze_mega_her: {figure: "–", label: "maze: MEGA + HER", config: "maze_mega_her", data: [docs/data/maze_mega_her_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  maze_asp_past_her: {figure: "–", label: "maze: past opponents + HER relabelling", config: "maze_asp_past_her", data: [docs/data/maze_asp_past_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  maze_asp_reset_her: {figure: "–", label: "maze: periodic Alice reset + HER relabelling", config: "maze_asp_reset_her", data: [docs/data/maze_asp_reset_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  maze_asp_curious_her: {figure: "–", label: "maze: curious Alice + HER relabelling", config: "maze_asp_curious_her", data: [docs/data/maze_asp_curious_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}

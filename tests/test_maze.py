@@ -99,3 +99,5 @@ def test_her_focus_on_the_maze_writes_success_per_subspace(tmp_path):
     (row,) = plots.summary_table([tmp_path / "maze"], column="eval_success_hard")
     last = [float(r["eval_success_hard"]) for r in rows[2:]]
     assert row["eval_success_hard_mean"] == pytest.approx(np.mean(last))
+    written = {p.name for p in plots.plot_runs([tmp_path / "maze"], tmp_path / "plots")}
+    assert {"eval_success_hard.png", "eval_success_easy.png", "goal_entropy.png"} <= written

@@ -5,6 +5,7 @@ import csv
 import dataclasses
 import json
 from pathlib import Path
+from types import SimpleNamespace
 
 import jax
 import jax.numpy as jnp
@@ -189,8 +190,8 @@ def test_asp_reset_restarts_every_alice_every_k_iterations():
 
 
 def test_asp_curious_bonus_is_its_forward_models_error_and_the_model_learns():
-    """Issue 40's curiosity-driven Alice: the iteration's mean bonus per move is bonus_coef x the model's
-    loss on those moves before its step (the same error), and the loss falls as the model trains."""
+    """Issue 40's curiosity-driven Alice: the model's loss falls as it trains, and the bonus Alice's reward
+    reads is bonus_coef x its error on the executed moves."""
     prog = Program.build(tiny(**{"curriculum.name": "asp_curious", "curriculum.asp_curious.alice_reward": "time",
                                  "curriculum.asp_curious.bonus_coef": 0.5, "curriculum.asp_curious.model_lr": 0.01}))
     st = jax.jit(prog.init)(np.int32(0))
@@ -198,9 +199,21 @@ def test_asp_curious_bonus_is_its_forward_models_error_and_the_model_learns():
     losses = []
     for _ in range(8):
         st, m = step(st)
-        assert float(m["curiosity_bonus"]) == pytest.approx(0.5 * float(m["curiosity_loss"]), rel=1e-5)
         losses.append(float(m["curiosity_loss"]))
     assert losses[-1] < 0.8 * losses[0]  # (0.65 x on the AMD EPYC; Alice's moves change between iterations)
+    # the hook Alice's reward reads: 0.5 x the model's squared error, by hand, on executed moves only
+    teacher, rng = prog.teacher, np.random.default_rng(0)
+    d, a = prog.env.obs_dim, prog.env.action_dim
+    traj = SimpleNamespace(env_obs=jnp.asarray(rng.normal(size=(2, 3, d)), jnp.float32),
+                           env_action=jnp.asarray(rng.uniform(-1, 1, (2, 3, a)), jnp.float32),
+                           env_next_obs=jnp.asarray(rng.normal(size=(2, 3, d)), jnp.float32),
+                           moved=jnp.asarray([[True, True, False], [True, False, False]]))
+    mask = jnp.asarray([[True, False, True], [True, True, True]])
+    got = np.asarray(teacher.bonus(st.teacher, traj, mask))
+    pred = teacher.model_net.apply(st.teacher.model[0], jnp.concatenate([traj.env_obs, traj.env_action], -1))
+    want = 0.5 * np.mean((np.asarray(pred) - np.asarray(traj.env_next_obs - traj.env_obs)) ** 2, -1)
+    np.testing.assert_allclose(got, np.where(np.asarray(mask & traj.moved), want, 0.0), rtol=1e-5)
+    assert (got[0, 0] > 0) and got[0, 1] == 0.0 and got[1, 1] == 0.0
 
 
 def test_asp_past_plays_past_alices_and_scores_against_past_bobs():

@@ -83,5 +83,6 @@ class ASPCurious(ASP):
         loss, grads = jax.value_and_grad(loss_fn)(params)
         params, opt, _ = common.apply_adam(_ADAM, params, grads, opt, jnp.float32(self.opts.model_lr),
                                            jnp.float32(0.0))
-        bonus = jnp.sum(self.bonus(state, traj, moved > 0)) / n
+        # the mean bonus of Alice's moves: the loss above is their mean error under the same (pre-step) params
+        bonus = self.opts.bonus_coef * loss
         return new.replace(model=(params, opt)), buffer, metrics | {"curiosity_bonus": bonus, "curiosity_loss": loss}

@@ -26,9 +26,15 @@ NaN handling: a non-finite action is zeroed and clipped (``sanitize_action``) an
 a step whose physics turns non-finite keeps the previous (finite) physics state and observation and is
 flagged done, so NaNs never reach ``obs``, ``reward`` or the replay buffer.
 
-With ``hard_region="shelf"`` (issue 40 (b)) the task has a hard subspace, ``task.is_hard``: the trainer and
-``asp-jax eval`` then evaluate on its fixed set (``evaluation_goals``, 20 % on the shelf) and add success on
-and off the shelf (``eval_success_hard``/``eval_success_easy``); training goals stay the goal sampler's.
+With ``hard_region="box"`` (issue 40 (a)) an open box stands on the table: a step whose arm ends with a
+link touching one of its walls (``task.links_hit_walls``: capsules around the chain of link origins, checked
+in JAX after the physics, so the ``fast`` chain physics, which has no contacts, runs unchanged) ends the
+episode as a failure (``info["collision"]``; sparse reward 0). HER's relabelled rewards are functions of
+goals only and do not see collisions. The box's inside is the hard region.
+
+With ``hard_region="near_base"`` (issue 40 (b)) the task has a hard subspace, ``task.is_hard``: the trainer and
+``asp-jax eval`` then evaluate on its fixed set (``evaluation_goals``, 20 % near the base) and add success
+near and away from the base (``eval_success_hard``/``eval_success_easy``); training goals stay the goal sampler's.
 
 ``State.done`` is float32 (1.0 = terminated), Brax's convention: its wrappers (EpisodeWrapper,
 AutoResetWrapper) and trainers mix it with float arrays and fail on a bool. Use ``info["success"] |
@@ -62,7 +68,7 @@ class UR3e(PipelineEnv):
     goal_dim = task.GOAL_DIM
     action_dim = task.ACTION_DIM
     init_dim = task.INIT_DIM
-    eval_columns = SUBSPACE_COLUMNS  # with hard_region="shelf" (metrics.csv: eval_<name>)
+    eval_columns = SUBSPACE_COLUMNS  # with hard_region="near_base" (metrics.csv: eval_<name>)
 
     def __init__(
         self,
@@ -90,6 +96,8 @@ class UR3e(PipelineEnv):
         if self._qadr != list(range(6)) or self._vadr != list(range(6)) or mj.nu != mj.nq:
             raise ValueError("ur3e model: the 6 arm joints must come first and each joint have one actuator")
         self._ee = mj.site(task.EE_SITE).id
+        self._chain_bodies = jnp.array([mj.body(n).id for n in task.CHAIN_BODIES])
+        self._chain_sites = jnp.array([mj.site(n).id for n in task.CHAIN_SITES])
         self.mj_model = mj
         self._chain = ChainDynamics(mj) if physics == "fast" else None
         with warnings.catch_warnings():  # brax's "Brax System ... not actively being maintained": we use MJX
@@ -123,7 +131,7 @@ class UR3e(PipelineEnv):
         q = jnp.zeros(self.sys.nq, jnp.float32).at[:5].set(init)
         ps = self.pipeline_init(q, jnp.zeros(self.sys.nv, jnp.float32), ctrl=q)
         obs = self._obs(ps)
-        return self._state(ps, obs, goal, jnp.bool_(False), {}, {})
+        return self._state(ps, obs, goal, jnp.bool_(False), {}, {}, jnp.bool_(False))
 
     def scale_action(self, action: jax.Array) -> jax.Array:
         """Policy units [-1, 1] -> joint-target deltas in radians (+-3 deg)."""
@@ -140,7 +148,8 @@ class UR3e(PipelineEnv):
         # Keep the last finite physics state: nothing non-finite leaves this function.
         ps = jax.tree.map(lambda new, old: jnp.where(diverged, old, new), ps, ps0)
         obs = jnp.where(diverged, state.obs, obs)
-        return self._state(ps, obs, state.info["goal"], bad | diverged, state.info, state.metrics)
+        return self._state(ps, obs, state.info["goal"], bad | diverged, state.info, state.metrics,
+                           self.collides(ps))
 
     def _physics_step(self, ps, ctrl: jax.Array):
         """``N_FRAMES`` physics steps with ``ctrl`` held. ``physics="mjx"``: Brax's ``pipeline_step``
@@ -164,14 +173,27 @@ class UR3e(PipelineEnv):
         gripper = task.gripper_closure(ps.qpos[jnp.array(self._fadr)])
         return task.make_obs(ps.qpos[:6], ps.qvel[:6], gripper, ps.site_xpos[self._ee])
 
-    def _state(self, ps, obs: jax.Array, goal: jax.Array, nan: jax.Array, info: dict, metrics: dict) -> State:
-        """``info``/``metrics`` of the previous state are carried over (Brax's wrappers keep theirs there)."""
+    def collides(self, ps) -> jax.Array:
+        """With ``hard_region="box"``: a link's capsule touches a wall of the box (``task.links_hit_walls``
+        on the chain's body origins and sites); always False otherwise."""
+        if self.hard_region != "box":
+            return jnp.bool_(False)
+        chain = jnp.concatenate([ps.xpos[self._chain_bodies], ps.site_xpos[self._chain_sites]])
+        return task.links_hit_walls(chain)
+
+    def _state(self, ps, obs: jax.Array, goal: jax.Array, nan: jax.Array, info: dict, metrics: dict,
+               collision: jax.Array) -> State:
+        """``info``/``metrics`` of the previous state are carried over (Brax's wrappers keep theirs there).
+        A collision (the box task's) ends the episode as a failure: no success, the reward of a miss."""
         achieved = task.achieved_from_obs(obs)
-        success = self.is_success(achieved, goal) & ~nan
-        reward = jnp.where(nan, jnp.zeros(()), self.compute_reward(achieved, goal))
+        success = self.is_success(achieved, goal) & ~nan & ~collision
+        reward = self.compute_reward(achieved, goal)
+        if self.reward_type == "sparse":
+            reward = jnp.where(collision, jnp.zeros(()), reward)
+        reward = jnp.where(nan, jnp.zeros(()), reward)
         # float32 done, as Brax's wrappers and trainers need (bool flags are in info).
-        done = (success | nan).astype(jnp.float32)
-        info = {**info, "goal": goal, "achieved": achieved, "success": success, "nan": nan}
+        done = (success | nan | collision).astype(jnp.float32)
+        info = {**info, "goal": goal, "achieved": achieved, "success": success, "nan": nan, "collision": collision}
         return State(pipeline_state=ps, obs=obs, reward=reward, done=done, metrics=dict(metrics), info=info)
 
     # -- goal-env protocol ----------------------------------------------------------------------
@@ -193,13 +215,14 @@ class UR3e(PipelineEnv):
     def home_init(self) -> jax.Array:
         return jnp.asarray(task.HOME)
 
-    # -- a hard subspace (issue 40 (b)): with hard_region="shelf", a fixed evaluation set and its columns --
+    # -- a hard subspace (issue 40 (b)): with hard_region="near_base", a fixed evaluation set and its columns --
     def evaluation_goals(self, n: int) -> jax.Array | None:
-        """The shelf task's fixed goals (``task.evaluation_goals``); None (random target goals) without one."""
-        return None if self.hard_region == "none" else jnp.asarray(task.evaluation_goals(n))
+        """The near-base task's fixed goals (``task.evaluation_goals``); None (random target goals) without one."""
+        return None if self.hard_region == "none" else jnp.asarray(task.evaluation_goals(n, self.hard_region))
 
     def eval_metrics(self, goals: jax.Array, success: jax.Array) -> dict:
-        return {} if self.hard_region == "none" else subspace_success(task.is_hard(goals), success)
+        return {} if self.hard_region == "none" else subspace_success(task.is_hard(goals, self.hard_region),
+                                                                         success)
 
 
 register_environment("asp_jax_ur3e", UR3e)

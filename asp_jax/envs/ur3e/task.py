@@ -54,7 +54,7 @@ R_MIN, R_MAX = 0.1, 0.7
 SUCCESS_RADIUS = 0.05
 
 GOAL_SAMPLERS = ("spherical", "uniform")
-HARD_REGIONS = ("none", "shelf")
+HARD_REGIONS = ("none", "near_base", "box")
 REWARDS = ("dense", "sparse")
 INITS = ("home", "random")
 
@@ -149,42 +149,108 @@ def in_goal_space(g, tol: float = 1e-6):
     return (r >= R_MIN - tol) & (r <= R_MAX + tol) & (g[..., 1] >= -tol) & (g[..., 2] >= -tol)
 
 
-# -- the hard region (issue 40 (b)) ---------------------------------------------------------------
-# ``shelf``: a band at table height on the far side of the reach, 0.45 <= rho < 0.60 from the base axis
-# (rho = |(x, y)|) and z < 0.15: the arm stretched out and down, near the shoulder's 90 deg limit, far from
-# home (the arm up, the end effector at z = 0.69). Of 100,000 joint configurations drawn uniformly in
-# Table 4.1's ranges, 3.9 % put the end effector there; 10 % of the goal volume lies in it. Beyond it, at
-# table height (rho >= 0.60, z < 0.15: 8 % of the volume), some goals are out of reach (none of those
-# 100,000 within 5 cm where r > 0.64), so the evaluation leaves that rim out.
-SHELF_RHO = (0.45, 0.60)
-SHELF_Z = 0.15
+# -- hard regions (issue 40 (a), (b)) ---------------------------------------------------------------
+# ``near_base`` (b): goals within NEAR_BASE_R = 0.30 m of the base (7.6 % of the goal volume), most of them
+# below or beside the shoulder (at z = 0.15): the arm must fold, the elbow towards its 150 deg limit, far in
+# joint space from home (the arm up, the end effector at (-0.37, 0, 0.69)). 1,000 random-action episodes of
+# 200 steps from home came within 5 cm of none of them.
+# ``box`` (a): an open box on the table in front of the robot (inner half-width BOX_HALF = 0.09 m around
+# BOX_CENTER, walls BOX_WALL = 0.01 m thick and BOX_HEIGHT = 0.10 m high); the hard region is its inside.
+# The arm must reach over a wall and down, the gripper near vertical: of 200,000 joint configurations drawn
+# uniformly in the ranges, 0.03 % put the end effector inside with no link touching a wall. The links are
+# capsules of radius LINK_RADIUS around the segments between CHAIN_BODIES' origins and CHAIN_SITES
+# (``links_hit_walls``); a step that ends with one touching a wall ends the episode as a failure.
+# In both, some goals at table height beyond the reach (rho = |(x, y)| >= 0.60 and z < 0.15, 8 % of the
+# volume) are out of reach (none of 100,000 random joint configurations within 5 cm where r > 0.64), so the
+# evaluation leaves that rim out.
+NEAR_BASE_R = 0.30
+BOX_CENTER = np.array([0.0, 0.40], np.float32)
+BOX_HALF, BOX_WALL, BOX_HEIGHT = 0.09, 0.01, 0.10
+BOX_CORE = 0.05  # the evaluation's box goals: within this of the centre (x, y), where the gripper fits
+LINK_RADIUS = 0.04  # the upper arm's capsule; the forearm (0.033), wrist (0.03) and gripper (0.04) are thinner
+CHAIN_BODIES = ("shoulder_link", "forearm_link", "wrist1_link", "wrist3_link")
+CHAIN_SITES = ("flange", "ee")
+RIM_RHO, RIM_Z = 0.60, 0.15
 HARD_SHARE = 0.2  # of the evaluation goals
 EVAL_SEED = 40  # the NumPy seed of the fixed evaluation goals
 
 
-def is_hard(g):
-    """The subspace label of goals [..., 3]: on the shelf (used by the evaluation's columns only)."""
+def box_walls() -> np.ndarray:
+    """The box's 4 walls as axis-aligned boxes [4, 2 (lo, hi), 3]."""
+    (cx, cy), h, t = BOX_CENTER, BOX_HALF, BOX_WALL
+    out = []
+    for side in (-1.0, 1.0):
+        x0 = cx + h if side > 0 else cx - h - t
+        out.append([[x0, cy - h - t, 0.0], [x0 + t, cy + h + t, BOX_HEIGHT]])  # the walls at x = cx +- h
+        y0 = cy + h if side > 0 else cy - h - t
+        out.append([[cx - h - t, y0, 0.0], [cx + h + t, y0 + t, BOX_HEIGHT]])  # the walls at y = cy +- h
+    return np.asarray(out, np.float32)
+
+
+def in_box(g, half: float = BOX_HALF):
+    """Goals [..., 3] inside the box (within ``half`` of its centre in x and y, below its walls' top)."""
     xp = _xp(g)
-    rho = xp.linalg.norm(g[..., :2], axis=-1)
-    return (rho >= SHELF_RHO[0]) & (rho < SHELF_RHO[1]) & (g[..., 2] < SHELF_Z)
+    c = xp.asarray(BOX_CENTER)
+    return xp.all(xp.abs(g[..., :2] - c) < half, axis=-1) & (g[..., 2] > 0) & (g[..., 2] < BOX_HEIGHT)
+
+
+def links_hit_walls(chain, samples: int = 8, radius: float = LINK_RADIUS):
+    """True where a capsule of ``radius`` around a segment of ``chain`` [..., P, 3] (consecutive points of
+    the arm: CHAIN_BODIES' origins, then CHAIN_SITES) touches one of the box's walls; each segment is
+    checked at ``samples`` evenly spaced points (4.3 cm apart at most, the upper arm's 0.24 m)."""
+    xp = _xp(chain)
+    t = xp.linspace(0.0, 1.0, samples)[:, None]
+    a, b = chain[..., :-1, None, :], chain[..., 1:, None, :]
+    pts = (a * (1 - t) + b * t).reshape(chain.shape[:-2] + (-1, 3))  # [..., (P-1) samples, 3]
+    walls = xp.asarray(box_walls())
+    lo, hi = walls[:, None, 0], walls[:, None, 1]  # [4, 1, 3]
+    gap = xp.maximum(xp.maximum(lo - pts[..., None, :, :], 0.0), pts[..., None, :, :] - hi)
+    return xp.any(xp.linalg.norm(gap, axis=-1) < radius, axis=(-2, -1))
+
+
+def is_hard(g, region: str = "near_base"):
+    """The subspace label of goals [..., 3] (used by the evaluation's columns only): near the base, or
+    inside the box."""
+    xp = _xp(g)
+    if region == "near_base":
+        return xp.linalg.norm(g, axis=-1) < NEAR_BASE_R
+    if region == "box":
+        return in_box(g)
+    raise ValueError(f"ur3e hard_region must be one of {HARD_REGIONS[1:]}, got {region!r}")
 
 
 def _rim(g):
-    return (np.linalg.norm(g[..., :2], axis=-1) >= SHELF_RHO[1]) & (g[..., 2] < SHELF_Z)
+    return (np.linalg.norm(g[..., :2], axis=-1) >= RIM_RHO) & (g[..., 2] < RIM_Z)
 
 
-def evaluation_goals(n: int) -> np.ndarray:
-    """The fixed evaluation set [n, 3] of the ``shelf`` task: ``round(HARD_SHARE n)`` goals on the shelf
-    first, then goals off it and off the out-of-reach rim, each uniform in volume (``uniform_goal``), drawn
-    by rejection from ``EVAL_SEED``: the same goals for every seed, evaluation and run."""
+def _evaluation_pool(g, region: str, hard: bool):
+    """Which of the candidate goals ``g`` the evaluation may use as hard (``hard``) or other goals."""
+    if region == "box":  # inside: the core where the gripper fits; outside: off the box and its walls
+        if hard:
+            return in_box(g, BOX_CORE)
+        walls = box_walls()
+        in_wall = np.any(np.all((g[:, None] >= walls[None, :, 0]) & (g[:, None] <= walls[None, :, 1]), -1), -1)
+        return ~in_box(g) & ~in_wall & ~_rim(g)
+    return is_hard(g, region) if hard else ~is_hard(g, region) & ~_rim(g)
+
+
+def evaluation_goals(n: int, region: str = "near_base") -> np.ndarray:
+    """The fixed evaluation set [n, 3] of a task with a hard region: ``round(HARD_SHARE n)`` hard goals first
+    (near the base; inside the box's core), then goals outside it and off the out-of-reach rim, each uniform
+    in volume (``uniform_goal``, or for the box's inside uniform in its core, z in (0.01, 0.09)), drawn by
+    rejection from ``EVAL_SEED``: the same goals for every seed, evaluation and run."""
     rng = np.random.default_rng(EVAL_SEED)
     n_hard = int(round(HARD_SHARE * n))
     parts = []
-    for want_hard, count in ((True, n_hard), (False, n - n_hard)):
+    for hard, count in ((True, n_hard), (False, n - n_hard)):
         picked = np.zeros((0, GOAL_DIM))
         while len(picked) < count:
-            g = uniform_goal(rng.random((256, GOAL_DIM)))
-            picked = np.concatenate([picked, g[is_hard(g) if want_hard else ~is_hard(g) & ~_rim(g)]])
+            u = rng.random((256, GOAL_DIM))
+            if region == "box" and hard:
+                g = np.concatenate([BOX_CENTER + (2 * u[:, :2] - 1) * BOX_CORE, 0.01 + 0.08 * u[:, 2:]], -1)
+            else:
+                g = uniform_goal(u)
+            picked = np.concatenate([picked, g[_evaluation_pool(g, region, hard)]])
         parts.append(picked[:count])
     return np.concatenate(parts).astype(np.float32)
 

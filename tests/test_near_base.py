@@ -1,4 +1,4 @@
-"""The UR3e with a hard region, the shelf (issue 40 (b)): the label in NumPy and JAX, the fixed stratified
+"""The UR3e with a hard region, the goals near the base (issue 40 (b)): the label in NumPy and JAX, the fixed stratified
 evaluation (reachable, the same in the MJX env, the trainer's evaluation, the Gymnasium twin and
 ``asp-jax eval``), the subspace
 columns of an evaluation, and the option refused by name."""
@@ -19,8 +19,8 @@ from tests._ik import ik_distance
 
 
 def test_the_label_by_hand_in_numpy_and_jax():
-    g = np.float32([[0.0, 0.5, 0.05], [0.5, 0.1, 0.149], [0.0, 0.44, 0.05], [0.0, 0.61, 0.05], [0.0, 0.5, 0.16]])
-    want = [True, True, False, False, False]
+    g = np.float32([[0.0, 0.2, 0.1], [0.1, 0.0, 0.27], [0.0, 0.31, 0.0], [0.15, 0.15, 0.15], [0.2, 0.2, 0.2]])
+    want = [True, True, False, True, False]  # |g| < 0.3: 0.22, 0.29, 0.31, 0.26, 0.35
     assert task.is_hard(g).tolist() == want
     assert np.asarray(jax.jit(task.is_hard)(jnp.asarray(g))).tolist() == want
 
@@ -31,15 +31,15 @@ def test_evaluation_goals_are_fixed_stratified_and_reachable():
     assert task.is_hard(g[:10]).all() and not task.is_hard(g[10:]).any()
     np.testing.assert_array_equal(g, task.evaluation_goals(50))
     assert task.in_goal_space(g).all()
-    rim = (np.linalg.norm(g[:, :2], axis=-1) >= task.SHELF_RHO[1]) & (g[:, 2] < task.SHELF_Z)
-    assert not rim.any()  # the out-of-reach rim beyond the shelf is left out
+    rim = (np.linalg.norm(g[:, :2], axis=-1) >= task.RIM_RHO) & (g[:, 2] < task.RIM_Z)
+    assert not rim.any()  # the out-of-reach rim at table height is left out
     mj = load_mj_model()
     dist = np.array([ik_distance(mj, x, seed=i) for i, x in enumerate(g)])
-    assert (dist < task.SUCCESS_RADIUS / 2).all(), dist.max()
+    assert (dist < 0.005).all(), dist.max()  # found within 1 mm on 2026-12-22
 
 
 def test_mjx_env_evaluates_on_the_fixed_set_with_subspace_columns():
-    env = UR3e(init="home", goal_sampler="uniform", hard_region="shelf")
+    env = UR3e(init="home", goal_sampler="uniform", hard_region="near_base")
     np.testing.assert_array_equal(np.asarray(env.evaluation_goals(50)), task.evaluation_goals(50))
     success = jnp.asarray([True] * 3 + [False] * 7 + [True] * 40)
     m = env.eval_metrics(env.evaluation_goals(50), success)
@@ -53,14 +53,14 @@ def test_mjx_env_evaluates_on_the_fixed_set_with_subspace_columns():
 
 
 def test_gymnasium_twin_and_eval_command_use_the_same_goals():
-    env = gymnasium.make("asp_jax/UR3eShelf-v0").unwrapped
+    env = gymnasium.make("asp_jax/UR3eNearBase-v0").unwrapped
     assert isinstance(env, G.UR3eReachEnv) and env.goal_sampler == "uniform"
     np.testing.assert_array_equal(env.evaluation_goals(20), task.evaluation_goals(20))
     hard = task.evaluation_goals(5)[0]
     _, info = env.reset(seed=0, options={"goal": hard})
     assert info == {**info, "hard_goal": True}
     assert "hard_goal" not in G.UR3eReachEnv().reset(seed=0)[1]
-    cfg = C.from_dict({"env": {"name": "ur3e", "goal_sampler": "uniform", "hard_region": "shelf"}}, source="<t>")
+    cfg = C.from_dict({"env": {"name": "ur3e", "goal_sampler": "uniform", "hard_region": "near_base"}}, source="<t>")
     assert [label for label, _ in eval_cmd._env_variants(cfg)] == ["fixed"]
     plain = C.from_dict({"env": {"name": "ur3e"}}, source="<t>")
     assert [label for label, _ in eval_cmd._env_variants(plain)] == ["spherical", "uniform"]
@@ -68,6 +68,6 @@ def test_gymnasium_twin_and_eval_command_use_the_same_goals():
 
 def test_a_bad_hard_region_is_refused_by_name():
     with pytest.raises(C.ConfigError, match="hard_region"):
-        C.from_dict({"env": {"name": "ur3e", "hard_region": "box"}}, source="<t>")
+        C.from_dict({"env": {"name": "ur3e", "hard_region": "wall"}}, source="<t>")
     with pytest.raises(ValueError, match="hard_region"):
-        UR3e(hard_region="box")
+        UR3e(hard_region="wall")
