@@ -184,6 +184,8 @@ class TD3Config:
     target_noise: float = _f(0.2, lo=0.0)
     target_noise_clip: float = _f(0.5, lo=0.0)
     uniform_target_noise: bool = _f(False, doc="reproduce the thesis's uniform target-noise bug (§5.3)")
+    critic_layernorm: bool = _f(False, doc="a LayerNorm before each hidden ReLU of the critics (FastTD3, CrossQ; "
+                                           "issue 42)")
     hidden: int = _f(128, lo=1)
     layers: int = _f(2, lo=1, hi=8)
     max_steps: int = _f(100, lo=1, doc="Bob's time limit (steps)")

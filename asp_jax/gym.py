@@ -152,6 +152,7 @@ class UR3eReachEnv(GoalEnv):
         d.ctrl[:] = d.qpos
         mujoco.mj_forward(self.model, d)
         self._obs = self._observe()
+        self._last_chain = self._chain_points()
         return self._dict_obs(), self._info(False, False)
 
     def step(self, action):
@@ -168,7 +169,8 @@ class UR3eReachEnv(GoalEnv):
         else:
             self._obs = obs
         nan = bad or diverged
-        collision = self._collides()
+        chain0, self._last_chain = self._last_chain, self._chain_points()
+        collision = self._collides(chain0, self._last_chain)
         achieved = self._obs[task.OBS_EE]
         success = bool(task.is_success(achieved, self._goal, self.success_radius)) and not nan and not collision
         reward = 0.0 if nan else float(self.compute_reward(achieved, self._goal, None))
@@ -211,12 +213,16 @@ class UR3eReachEnv(GoalEnv):
         return {"observation": self._obs.copy(), "achieved_goal": self._obs[task.OBS_EE].copy(),
                 "desired_goal": self._goal.copy()}
 
-    def _collides(self) -> bool:
-        """The box task's check (as the MJX env's): a link's capsule touches a wall of the box."""
+    def _chain_points(self) -> np.ndarray:
+        return np.concatenate([self.data.xpos[self._chain[0]], self.data.site_xpos[self._chain[1]]]).astype(
+            np.float32)
+
+    def _collides(self, chain0: np.ndarray, chain1: np.ndarray) -> bool:
+        """The box task's check (as the MJX env's): a link's capsule touches a wall of the box, at the end of
+        the step or halfway."""
         if self.hard_region != "box":
             return False
-        chain = np.concatenate([self.data.xpos[self._chain[0]], self.data.site_xpos[self._chain[1]]])
-        return bool(task.links_hit_walls(chain.astype(np.float32)))
+        return bool(np.any(task.links_hit_walls(task.swept_chain(chain0, chain1))))
 
     def _info(self, success: bool, nan: bool, collision: bool = False) -> dict:
         dist = float(task.distance(self._obs[task.OBS_EE], self._goal))
@@ -253,18 +259,14 @@ class PointMassEnv(GoalEnv):
         if isinstance(init, str):
             if init not in ("home", "origin", "random"):
                 raise ValueError(f"options['init'] must be 'home', 'random' or a ({self.dim},) vector")
-            init = self._uniform() if init == "random" else np.zeros(self.dim, np.float32)
-        init = _vector_option(init, self.dim, "init")
-        self._pos = np.clip(np.where(np.isfinite(init), init, 0.0), -POINTMASS_BOUND, POINTMASS_BOUND)
-        self._pos = self._pos.astype(np.float32)
-        self._goal = self._uniform() if goal is None else _vector_option(goal, self.dim, "goal")
+            init = self._sample() if init == "random" else self._home()
+        self._pos = self._start(_vector_option(init, self.dim, "init")).astype(np.float32)
+        self._goal = self._sample() if goal is None else _vector_option(goal, self.dim, "goal")
         return self._dict_obs(), self._info(False, False)
 
     def step(self, action):
         action, nan = _check_action(action, self.dim)
-        action = np.clip(np.nan_to_num(action, nan=0.0, posinf=1.0, neginf=-1.0), -1.0, 1.0)
-        pos = np.clip(self._pos + np.float32(POINTMASS_MAX_ACTION) * action, -POINTMASS_BOUND, POINTMASS_BOUND)
-        self._pos = pos.astype(np.float32)
+        self._pos = self._move(self._pos, np.asarray(action, np.float32)).astype(np.float32)
         success = bool(self.compute_terminated(self._pos, self._goal, None)) and not nan
         reward = 0.0 if nan else float(self.compute_reward(self._pos, self._goal, None))
         return self._dict_obs(), reward, success or nan, False, self._info(success, nan)
@@ -276,8 +278,21 @@ class PointMassEnv(GoalEnv):
         a, g = np.asarray(achieved_goal, np.float32), np.asarray(desired_goal, np.float32)
         return np.linalg.norm(a - g, axis=-1) < self.success_radius
 
-    def _uniform(self) -> np.ndarray:
+    # -- the task's hooks (the maze overrides them) ---------------------------------------------------
+    def _move(self, pos: np.ndarray, action: np.ndarray) -> np.ndarray:
+        action = np.clip(np.nan_to_num(action, nan=0.0, posinf=1.0, neginf=-1.0), -1.0, 1.0)
+        return np.clip(pos + np.float32(POINTMASS_MAX_ACTION) * action, -POINTMASS_BOUND, POINTMASS_BOUND)
+
+    def _sample(self) -> np.ndarray:
+        """A goal or random initial state: uniform over the state space."""
         return self.np_random.uniform(-POINTMASS_BOUND, POINTMASS_BOUND, self.dim).astype(np.float32)
+
+    def _home(self) -> np.ndarray:
+        return np.zeros(self.dim, np.float32)
+
+    def _start(self, init: np.ndarray) -> np.ndarray:
+        """A given initial state as the JAX env takes it: non-finite entries 0, clipped to the bounds."""
+        return np.clip(np.where(np.isfinite(init), init, 0.0), -POINTMASS_BOUND, POINTMASS_BOUND)
 
     def _dict_obs(self) -> dict:
         return {"observation": self._pos.copy(), "achieved_goal": self._pos.copy(), "desired_goal": self._goal.copy()}
@@ -287,58 +302,39 @@ class PointMassEnv(GoalEnv):
                 "distance": float(np.linalg.norm(self._pos - self._goal))}
 
 
-class PointMazeEnv(GoalEnv):
-    """The point-mass U-maze (``asp_jax.envs.maze``) in numpy: ``maze_task.move``, goals and random initial
-    states uniform over the free area, success within ``success_radius`` (terminates), reward 1 if reached."""
-
-    metadata = {"render_modes": []}
+class PointMazeEnv(PointMassEnv):
+    """The point-mass U-maze (``asp_jax.envs.maze``) in numpy: the point mass's step with ``maze_task.move``,
+    goals and random initial states uniform over the free area, home at ``maze_task.HOME``."""
 
     def __init__(self, init: str = "home", success_radius: float = maze_task.SUCCESS_RADIUS):
         if init not in ("home", "random"):
             raise ValueError(f"maze init must be 'home' or 'random', got {init!r}")
         if not success_radius > 0:
             raise ValueError(f"maze success_radius must be > 0, got {success_radius!r}")
-        self.init, self.success_radius = init, float(success_radius)
-        self._pos = maze_task.HOME.copy()
-        self._goal = maze_task.HOME.copy()
-        self.action_space = _box(2, -1.0, 1.0)
+        super().__init__(dim=2, init=init, success_radius=success_radius)
+        self._pos, self._goal = maze_task.HOME.copy(), maze_task.HOME.copy()
         b = maze_task.BOUND
         self.observation_space = spaces.Dict(
             {"observation": _box(2, -b, b), "achieved_goal": _box(2, -b, b), "desired_goal": _box(2, -b, b)})
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        init, goal = self._reset_options(seed, options)
-        if isinstance(init, str):
-            if init not in ("home", "random"):
-                raise ValueError("options['init'] must be 'home', 'random' or a (2,) vector")
-            init = self._free() if init == "random" else maze_task.HOME.copy()
-        self._pos = _vector_option(init, 2, "init").astype(np.float32)
-        self._goal = self._free() if goal is None else _vector_option(goal, 2, "goal")
-        return self._dict_obs(), self._info(False, False)
-
-    def step(self, action):
-        action, nan = _check_action(action, 2)
-        self._pos = maze_task.move(self._pos, np.asarray(action, np.float32))
-        success = bool(self.compute_terminated(self._pos, self._goal, None)) and not nan
-        reward = 0.0 if nan else float(self.compute_reward(self._pos, self._goal, None))
-        return self._dict_obs(), reward, success or nan, False, self._info(success, nan)
-
-    def compute_reward(self, achieved_goal, desired_goal, info) -> np.ndarray:
-        return self.compute_terminated(achieved_goal, desired_goal, info).astype(np.float32)
 
     def compute_terminated(self, achieved_goal, desired_goal, info) -> np.ndarray:
         return maze_task.is_success(np.asarray(achieved_goal, np.float32), np.asarray(desired_goal, np.float32),
                                     self.success_radius)
 
-    def _free(self) -> np.ndarray:
+    def _move(self, pos: np.ndarray, action: np.ndarray) -> np.ndarray:
+        return maze_task.move(pos, action)
+
+    def _sample(self) -> np.ndarray:
         return maze_task.from_unit(self.np_random.random(3))
 
-    def _dict_obs(self) -> dict:
-        return {"observation": self._pos.copy(), "achieved_goal": self._pos.copy(), "desired_goal": self._goal.copy()}
+    def _home(self) -> np.ndarray:
+        return maze_task.HOME.copy()
+
+    def _start(self, init: np.ndarray) -> np.ndarray:
+        return init  # as the JAX maze env: a given initial state is taken as it is
 
     def _info(self, success: bool, nan: bool) -> dict:
-        return {"is_success": bool(success), "nan": bool(nan), "hard_goal": bool(maze_task.is_hard(self._goal)),
-                "distance": float(np.linalg.norm(self._pos - self._goal))}
+        return super()._info(success, nan) | {"hard_goal": bool(maze_task.is_hard(self._goal))}
 
 
 ENV_IDS = {

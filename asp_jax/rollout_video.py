@@ -9,6 +9,7 @@ frame per 0.1 s decision, so ``fps=10`` is real time) and are drawn by
 
 from __future__ import annotations
 
+import tempfile
 from pathlib import Path
 
 import jax
@@ -59,8 +60,14 @@ def collect_episodes(run_dir: Path, episodes: int = 4, seed: int | None = None, 
 
 
 def render_run(run_dir: Path, out: Path, episodes: int = 4, seed: int | None = None, fps: int = 10) -> Path:
-    eps, _ = collect_episodes(Path(run_dir), episodes, seed)
-    try:
-        return render.render_trajectories(ur3e_task.model_path(), eps, out, fps=fps)
-    except render.GLBackendError as e:
-        raise UserError(f"cannot render: {e}") from None
+    """The video; the box task's walls are drawn too (``hard_region: box``)."""
+    eps, env = collect_episodes(Path(run_dir), episodes, seed)
+    with tempfile.TemporaryDirectory() as tmp:
+        model = ur3e_task.model_path()
+        if getattr(env, "hard_region", "none") == "box":
+            model = Path(tmp) / "ur3e_box.xml"
+            model.write_text(ur3e_task.model_xml_with_box())
+        try:
+            return render.render_trajectories(model, eps, out, fps=fps)
+        except render.GLBackendError as e:
+            raise UserError(f"cannot render: {e}") from None

@@ -20,6 +20,7 @@ over them (``shard_batch`` below); B must be a multiple of N.
     python bench/bench_env.py                  # B = 1 ... 2048, fast and mjx physics
     python bench/bench_env.py --quick --devices 2      # batch sharded over 2 host devices
     python bench/bench_env.py --batch --reach 2000   # only the goal-space reachability check (IK)
+    python bench/bench_env.py --batch 64 1024 --box  # + the box task's wall check (issue 40 (a)), its cost
 """
 
 from __future__ import annotations
@@ -255,6 +256,8 @@ def main(argv=None) -> None:
     p.add_argument("--physics", choices=(*PHYSICS, "both"), default="both", help="env physics to time")
     p.add_argument("--devices", type=int, default=1, help="host devices to shard the batch over (XLA_FLAGS)")
     p.add_argument("--check", action="store_true", help="compare fast vs mjx physics first (on with --quick)")
+    p.add_argument("--box", action="store_true",
+                   help="also time each physics with the box's wall check (hard_region=box, issue 40 (a))")
     p.add_argument("--json", help="also write the results here")
     args = p.parse_args(argv)
     batches = args.batch if args.batch is not None else (QUICK_B if args.quick else FULL_B)
@@ -262,7 +265,8 @@ def main(argv=None) -> None:
     physics = PHYSICS if args.physics == "both" else (args.physics,)
     if args.devices != _N_DEVICES or (args.devices > 1 and len(jax.devices()) != args.devices):
         raise SystemExit(f"--devices {args.devices}: XLA has {len(jax.devices())} devices")
-    envs = {p: UR3e(reward="dense", init="random", physics=p) for p in physics}
+    regions = ("none", "box") if args.box else ("none",)
+    envs = {(p, r): UR3e(reward="dense", init="random", physics=p, hard_region=r) for p in physics for r in regions}
     mj = next(iter(envs.values())).mj_model
     info = {
         "date": datetime.datetime.now().isoformat(timespec="seconds"),
@@ -277,29 +281,37 @@ def main(argv=None) -> None:
         check = check_equivalence()
         print("fast vs mjx physics (same inits/actions):", json.dumps(check), flush=True)
     rows = []
-    print(f"{'B':>5} {'physics':>7} {'emitters':>8} {'compile s':>9} {'MJX env st/s':>13} {'MJX phys st/s':>14} "
+    print(f"{'B':>5} {'physics':>11} {'emitters':>8} {'compile s':>9} {'MJX env st/s':>13} {'MJX phys st/s':>14} "
           f"{'C phys st/s':>12} {'ratio':>6}")
     for B in batches:
         if B % args.devices:
             print(f"{B:>5} skipped: not a multiple of --devices {args.devices}")
             continue
         c = bench_c(mj, B, args.steps, args.min_time, args.threads)
-        for ph in physics:
+        for (ph, region), env in envs.items():
             for em in modes:
-                if em is True and (ph == "fast" or (args.quick and B != batches[0])):
+                if em is True and (ph == "fast" or region != "none" or (args.quick and B != batches[0])):
                     continue
                 steps = args.steps if em is not True else 1  # emitters on is ~100x slower: keep it short
-                r = bench_mjx(envs[ph], B, steps, args.min_time, em, args.devices)
+                r = bench_mjx(env, B, steps, args.min_time, em, args.devices)
                 ratio = r["physics_steps_per_s"] / c["physics_steps_per_s"]
                 label = {None: "default", False: "off", True: "on"}[em]
-                rows.append({"B": B, "physics": ph, "emitters": label, **r,
+                rows.append({"B": B, "physics": ph, "hard_region": region, "emitters": label, **r,
                              "c_physics_steps_per_s": c["physics_steps_per_s"], "ratio": ratio})
-                print(f"{B:>5} {ph:>7} {label:>8} {r['compile_s']:>9.1f} {r['env_steps_per_s']:>13.0f} "
+                name = ph if region == "none" else f"{ph}+{region}"
+                print(f"{B:>5} {name:>11} {label:>8} {r['compile_s']:>9.1f} {r['env_steps_per_s']:>13.0f} "
                       f"{r['physics_steps_per_s']:>14.0f} {c['physics_steps_per_s']:>12.0f} {ratio:>6.2f}",
                       flush=True)
     best_c = max((r["c_physics_steps_per_s"] for r in rows), default=0.0)
+    for r in rows:  # the wall check's cost: env steps/s with it over without, same physics, B and emitters
+        if r["hard_region"] == "box":
+            base = next(b for b in rows if b["hard_region"] == "none" and
+                        (b["B"], b["physics"], b["emitters"]) == (r["B"], r["physics"], r["emitters"]))
+            r["box_over_plain"] = r["env_steps_per_s"] / base["env_steps_per_s"]
+            print(f"box wall check, B={r['B']} {r['physics']}: {r['box_over_plain']:.3f} x the plain reach's "
+                  f"env steps/s")
     for ph in physics:
-        best = max((r for r in rows if r["emitters"] != "on" and r["physics"] == ph),
+        best = max((r for r in rows if r["emitters"] != "on" and r["physics"] == ph and r["hard_region"] == "none"),
                    key=lambda r: r["physics_steps_per_s"], default=None)
         if best:
             print(f"best {ph}: {best['physics_steps_per_s']:.0f} physics steps/s at B={best['B']}; best C: "

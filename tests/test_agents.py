@@ -480,3 +480,34 @@ def test_svpg_update_of_one_particle_at_temperature_one_is_ppo():
     svpg, m2 = ppo.update_svpg(spec, stacked[0], stacked[1], k[3], jnp.float32(1.0))
     _close(one, jax.tree.map(lambda x: x[0], svpg))
     assert float(m1["pg_loss"]) == pytest.approx(float(m2["pg_loss"]), rel=1e-6)
+
+
+def test_critic_layernorm_by_hand_and_off_leaves_the_critic_as_before():
+    """Issue 42's ``td3.critic_layernorm``: each hidden layer is Dense -> LayerNorm (eps 1e-6, scale 1 and
+    bias 0 at init) -> ReLU, by hand for both critics; off, the critic's parameters are the same leaves as
+    without the option (so runs and checkpoints of before are unchanged), and the LN critic still learns
+    the one-step probe."""
+    spec = td3.from_config(TD3Config(hidden=8, layers=2, batch_size=32, critic_layernorm=True), obs_dim=2,
+                           action_dim=1)
+    off = td3.from_config(TD3Config(hidden=8, layers=2, batch_size=32), obs_dim=2, action_dim=1)
+    plain = td3.TD3Spec(obs_dim=2, action_dim=1, hidden=8, layers=2, batch_size=32)
+    key = jax.random.PRNGKey(3)
+    p_off, p_plain = off.critic.init(key, jnp.zeros((1, 2)), jnp.zeros((1, 1))), plain.critic.init(
+        key, jnp.zeros((1, 2)), jnp.zeros((1, 1)))
+    assert jax.tree.all(jax.tree.map(lambda a, b: bool(jnp.array_equal(a, b)), p_off, p_plain))
+    params = spec.critic.init(key, jnp.zeros((1, 2)), jnp.zeros((1, 1)))
+    x = np.random.default_rng(0).normal(size=(4, 3)).astype(np.float32)
+    got = np.asarray(spec.critic.apply(params, jnp.asarray(x[:, :2]), jnp.asarray(x[:, 2:])))
+    mlp = params["params"]["VmapMLP_0"]
+    for c in range(2):
+        h = x
+        for i in range(2):
+            h = h @ np.asarray(mlp[f"Dense_{i}"]["kernel"][c]) + np.asarray(mlp[f"Dense_{i}"]["bias"][c])
+            h = (h - h.mean(-1, keepdims=True)) / np.sqrt(h.var(-1, keepdims=True) + 1e-6)
+            h = np.maximum(h, 0.0)
+        q = h @ np.asarray(mlp["Dense_2"]["kernel"][c]) + np.asarray(mlp["Dense_2"]["bias"][c])
+        np.testing.assert_allclose(got[c], q[:, 0], rtol=1e-5, atol=1e-6)
+    state = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER)
+    state, _ = td3_train_fixed(spec, state, _batch([[1.0, 0.0]], [1.0], [[0.0, 0.0]], [True]),
+                               jax.random.PRNGKey(1), 400)
+    np.testing.assert_allclose(_q(spec, state, [1.0, 0.0]), 1.0, atol=0.05)

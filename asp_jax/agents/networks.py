@@ -5,8 +5,9 @@ API:
   ``hidden`` and a linear output layer of ``out`` units.
 - ``Actor(hidden, layers, action_dim)``: deterministic TD3/DDPG policy, ``tanh`` output in [-1, 1]
   (the policy's units). Scaling to the env's units happens in one place: the env's ``step``.
-- ``Critic(hidden, layers, num_critics)``: ``num_critics`` independent Q-networks on ``obs‖action``
-  (twin critics for TD3, one for DDPG); returns ``[num_critics, ...batch]``.
+- ``Critic(hidden, layers, num_critics, layernorm=False)``: ``num_critics`` independent Q-networks on
+  ``obs‖action`` (twin critics for TD3, one for DDPG); returns ``[num_critics, ...batch]``. ``layernorm``
+  puts a LayerNorm before each hidden ReLU (FastTD3's and CrossQ's critics; issue 42).
 - ``ActorCritic(hidden, layers, action_dim)``: PPO Gaussian policy. Separate mean and value MLPs
   (as SB3's ``MlpPolicy``) and a state-independent ``log_std`` vector initialised at 0 (std 1, §5.3.1).
   Returns ``(mean, log_std, value)``.
@@ -58,11 +59,13 @@ class MLP(nn.Module):
     out: int
     scheme: str = "torch"
     out_gain: float = 1.0
+    layernorm: bool = False  # LayerNorm (flax, eps 1e-6, scale 1 and bias 0 at init) before each ReLU
 
     @nn.compact
     def __call__(self, x: jax.Array) -> jax.Array:
         for _ in range(self.layers):
-            x = nn.relu(Dense(self.hidden, self.scheme, math.sqrt(2.0))(x))
+            x = Dense(self.hidden, self.scheme, math.sqrt(2.0))(x)
+            x = nn.relu(nn.LayerNorm()(x) if self.layernorm else x)
         return Dense(self.out, self.scheme, self.out_gain)(x)
 
 
@@ -80,6 +83,7 @@ class Critic(nn.Module):
     hidden: int
     layers: int
     num_critics: int = 2
+    layernorm: bool = False
 
     @nn.compact
     def __call__(self, obs: jax.Array, action: jax.Array) -> jax.Array:
@@ -91,7 +95,7 @@ class Critic(nn.Module):
             in_axes=None,
             out_axes=0,
             axis_size=self.num_critics,
-        )(self.hidden, self.layers, 1)(x)
+        )(self.hidden, self.layers, 1, layernorm=self.layernorm)(x)
         return qs[..., 0]  # [num_critics, ...batch]
 
 

@@ -92,6 +92,7 @@ class TD3Spec:
     uniform_target_noise: bool = _D.uniform_target_noise
     bc_coef: float = _D.bc_coef  # static, so checkpoints of runs before it restore (TD3Hyper's leaves are unchanged)
     q_filter: bool = _D.q_filter
+    critic_layernorm: bool = _D.critic_layernorm
     defaults: TD3Hyper = field(default_factory=TD3Hyper)
 
     @property
@@ -100,7 +101,7 @@ class TD3Spec:
 
     @property
     def critic(self) -> Critic:
-        return Critic(self.hidden, self.layers, self.num_critics)
+        return Critic(self.hidden, self.layers, self.num_critics, self.critic_layernorm)
 
 
 @struct.dataclass
@@ -131,7 +132,8 @@ def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
         batch_size=cfg.batch_size, policy_delay=1 if ddpg else cfg.policy_delay,
         num_critics=1 if ddpg else 2, target_smoothing=not ddpg,
         uniform_target_noise=cfg.uniform_target_noise, bc_coef=getattr(cfg, "bc_coef", 0.0),
-        q_filter=getattr(cfg, "q_filter", True), defaults=defaults,
+        q_filter=getattr(cfg, "q_filter", True), critic_layernorm=getattr(cfg, "critic_layernorm", False),
+        defaults=defaults,
     )
 
 

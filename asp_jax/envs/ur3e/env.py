@@ -26,9 +26,9 @@ NaN handling: a non-finite action is zeroed and clipped (``sanitize_action``) an
 a step whose physics turns non-finite keeps the previous (finite) physics state and observation and is
 flagged done, so NaNs never reach ``obs``, ``reward`` or the replay buffer.
 
-With ``hard_region="box"`` (issue 40 (a)) an open box stands on the table: a step whose arm ends with a
-link touching one of its walls (``task.links_hit_walls``: capsules around the chain of link origins, checked
-in JAX after the physics, so the ``fast`` chain physics, which has no contacts, runs unchanged) ends the
+With ``hard_region="box"`` (issue 40 (a)) an open box stands on the table: a step whose arm touches one of
+its walls, at its end or halfway (``task.links_hit_walls``: capsules around the chain of link origins,
+checked in JAX after the physics, so the ``fast`` chain physics, which has no contacts, runs unchanged) ends the
 episode as a failure (``info["collision"]``; sparse reward 0). HER's relabelled rewards are functions of
 goals only and do not see collisions. The box's inside is the hard region.
 
@@ -149,7 +149,7 @@ class UR3e(PipelineEnv):
         ps = jax.tree.map(lambda new, old: jnp.where(diverged, old, new), ps, ps0)
         obs = jnp.where(diverged, state.obs, obs)
         return self._state(ps, obs, state.info["goal"], bad | diverged, state.info, state.metrics,
-                           self.collides(ps))
+                           self.collides(ps0, ps))
 
     def _physics_step(self, ps, ctrl: jax.Array):
         """``N_FRAMES`` physics steps with ``ctrl`` held. ``physics="mjx"``: Brax's ``pipeline_step``
@@ -173,13 +173,14 @@ class UR3e(PipelineEnv):
         gripper = task.gripper_closure(ps.qpos[jnp.array(self._fadr)])
         return task.make_obs(ps.qpos[:6], ps.qvel[:6], gripper, ps.site_xpos[self._ee])
 
-    def collides(self, ps) -> jax.Array:
-        """With ``hard_region="box"``: a link's capsule touches a wall of the box (``task.links_hit_walls``
-        on the chain's body origins and sites); always False otherwise."""
+    def collides(self, ps0, ps) -> jax.Array:
+        """With ``hard_region="box"``: a link's capsule touches a wall of the box at the end of the step
+        ``ps0 -> ps`` or halfway (``task.links_hit_walls`` on the chain's body origins and sites, and on their
+        midpoints); always False otherwise."""
         if self.hard_region != "box":
             return jnp.bool_(False)
-        chain = jnp.concatenate([ps.xpos[self._chain_bodies], ps.site_xpos[self._chain_sites]])
-        return task.links_hit_walls(chain)
+        chain = lambda s: jnp.concatenate([s.xpos[self._chain_bodies], s.site_xpos[self._chain_sites]])
+        return jnp.any(task.links_hit_walls(task.swept_chain(chain(ps0), chain(ps))))
 
     def _state(self, ps, obs: jax.Array, goal: jax.Array, nan: jax.Array, info: dict, metrics: dict,
                collision: jax.Array) -> State:

@@ -187,6 +187,24 @@ def box_walls() -> np.ndarray:
     return np.asarray(out, np.float32)
 
 
+def box_geoms_xml() -> str:
+    """The box's walls as MJCF ``<geom>`` elements (no contacts: drawn only, e.g. in videos)."""
+    out = []
+    for lo, hi in box_walls():
+        c, h = (lo + hi) / 2, (hi - lo) / 2
+        out.append(f'<geom type="box" pos="{c[0]:.4f} {c[1]:.4f} {c[2]:.4f}" size="{h[0]:.4f} {h[1]:.4f} '
+                   f'{h[2]:.4f}" rgba="0.55 0.4 0.25 1" contype="0" conaffinity="0"/>')
+    return "\n".join(out)
+
+
+def model_xml_with_box() -> str:
+    """``models/ur3e.xml`` with the box's walls in its world body (for drawing the box task)."""
+    xml = model_path().read_text()
+    if "</worldbody>" not in xml:
+        raise ValueError(f"{model_path()}: no </worldbody> to add the box to")
+    return xml.replace("</worldbody>", box_geoms_xml() + "\n  </worldbody>", 1)
+
+
 def in_box(g, half: float = BOX_HALF):
     """Goals [..., 3] inside the box (within ``half`` of its centre in x and y, below its walls' top)."""
     xp = _xp(g)
@@ -206,6 +224,15 @@ def links_hit_walls(chain, samples: int = 8, radius: float = LINK_RADIUS):
     lo, hi = walls[:, None, 0], walls[:, None, 1]  # [4, 1, 3]
     gap = xp.maximum(xp.maximum(lo - pts[..., None, :, :], 0.0), pts[..., None, :, :] - hi)
     return xp.any(xp.linalg.norm(gap, axis=-1) < radius, axis=(-2, -1))
+
+
+def swept_chain(chain0, chain1):
+    """The chains a step ``chain0 -> chain1`` [..., P, 3] is checked at: halfway (the points' linear midpoints,
+    within 1.7 mm of the arm's at 3 deg per joint) and at its end, stacked [..., 2, P, 3]. A point moves at
+    most 0.091 m per decision (5,000 random configurations, every joint +-3 deg), so between two checks at
+    most 0.046 m: less than a capsule's diameter plus a wall (0.09 m), and nothing crosses a wall unseen."""
+    xp = _xp(chain0, chain1)
+    return xp.stack([(chain0 + chain1) / 2, chain1], axis=-3)
 
 
 def is_hard(g, region: str = "near_base"):
