@@ -169,6 +169,47 @@ tables:
     column: eval_success_easy
     rows: [maze_her, maze_her_focus, maze_random, maze_asp_her, maze_asp_4alices_her, maze_asp_bc_her, maze_vds_her, maze_mega_her, maze_asp_past_her, maze_asp_reset_her, maze_asp_curious_her]
 
+  near_base_hard:
+    title: "The UR3e near the base (issue 40 (b), docs/preregistration/near_base.md): success on the 10 evaluation goals within 0.3 m of the base at episode 2,000, one Bob, 5 seeds"
+    thesis: false
+    alternative: greater
+    rows: [near_base_her, near_base_her_focus, near_base_random, near_base_asp_her, near_base_asp_4alices_her, near_base_asp_bc_her, near_base_vds_her, near_base_mega_her, near_base_asp_past_her, near_base_asp_reset_her, near_base_asp_curious_her]
+    compare:
+      - [near_base_her_focus, near_base_her]
+      - [near_base_random, near_base_her]
+      - [near_base_asp_her, near_base_her]
+      - [near_base_asp_4alices_her, near_base_her]
+      - [near_base_asp_bc_her, near_base_her]
+      - [near_base_vds_her, near_base_her]
+      - [near_base_mega_her, near_base_her]
+      - [near_base_asp_past_her, near_base_her]
+      - [near_base_asp_reset_her, near_base_her]
+      - [near_base_asp_curious_her, near_base_her]
+
+  near_base_hard_below:
+    title: "The UR3e near the base, hard goals: the mirrored tests (H1: the row below HER), the rows above"
+    thesis: false
+    only_compare: true
+    alternative: less
+    rows: [near_base_her, near_base_her_focus, near_base_random, near_base_asp_her, near_base_asp_4alices_her, near_base_asp_bc_her, near_base_vds_her, near_base_mega_her, near_base_asp_past_her, near_base_asp_reset_her, near_base_asp_curious_her]
+    compare:
+      - [near_base_her_focus, near_base_her]
+      - [near_base_random, near_base_her]
+      - [near_base_asp_her, near_base_her]
+      - [near_base_asp_4alices_her, near_base_her]
+      - [near_base_asp_bc_her, near_base_her]
+      - [near_base_vds_her, near_base_her]
+      - [near_base_mega_her, near_base_her]
+      - [near_base_asp_past_her, near_base_her]
+      - [near_base_asp_reset_her, near_base_her]
+      - [near_base_asp_curious_her, near_base_her]
+
+  near_base_easy:
+    title: "The UR3e near the base: success on the 40 other evaluation goals at episode 2,000 (the guard: at most 0.05 below HER)"
+    thesis: false
+    column: eval_success_easy
+    rows: [near_base_her, near_base_her_focus, near_base_random, near_base_asp_her, near_base_asp_4alices_her, near_base_asp_bc_her, near_base_vds_her, near_base_mega_her, near_base_asp_past_her, near_base_asp_reset_her, near_base_asp_curious_her]
+
 experiments:
   fig6.4_default:
     figure: "Fig. 6.4"
@@ -497,4 +538,28 @@ experiments:
   maze_asp_reset_her: {figure: "–", label: "maze: periodic Alice reset + HER relabelling", config: "maze_asp_reset_her", data: [docs/data/maze_asp_reset_her_2000ep],
     episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
   maze_asp_curious_her: {figure: "–", label: "maze: curious Alice + HER relabelling", config: "maze_asp_curious_her", data: [docs/data/maze_asp_curious_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+
+  # issue 40 (b): the UR3e near the base, pre-registered in docs/preregistration/near_base.md (one Bob, 5 seeds x 2,000)
+  near_base_her: {figure: "–", label: "near base: HER", config: "near_base_her", data: [docs/data/near_base_her_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_her_focus: {figure: "–", label: "near base: HER + failure-weighted goals", config: "near_base_her_focus", data: [docs/data/near_base_her_focus_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_random: {figure: "–", label: "near base: random goals", config: "near_base_random", data: [docs/data/near_base_random_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_asp_her: {figure: "–", label: "near base: ASP + HER relabelling", config: "near_base_asp_her", data: [docs/data/near_base_asp_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_asp_4alices_her: {figure: "–", label: "near base: four Alices + HER relabelling", config: "near_base_asp_4alices_her", data: [docs/data/near_base_asp_4alices_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_asp_bc_her: {figure: "–", label: "near base: ASP + BC + HER relabelling", config: "near_base_asp_bc_her", data: [docs/data/near_base_asp_bc_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_vds_her: {figure: "–", label: "near base: VDS + HER relabelling", config: "near_base_vds_her", data: [docs/data/near_base_vds_her_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_mega_her: {figure: "–", label: "near base: MEGA + HER", config: "near_base_mega_her", data: [docs/data/near_base_mega_her_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_asp_past_her: {figure: "–", label: "near base: past opponents + HER relabelling", config: "near_base_asp_past_her", data: [docs/data/near_base_asp_past_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_asp_reset_her: {figure: "–", label: "near base: periodic Alice reset + HER relabelling", config: "near_base_asp_reset_her", data: [docs/data/near_base_asp_reset_her_2000ep],
+    episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+  near_base_asp_curious_her: {figure: "–", label: "near base: curious Alice + HER relabelling", config: "near_base_asp_curious_her", data: [docs/data/near_base_asp_curious_her_2000ep],
     episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}

@@ -139,3 +139,49 @@ def test_a_bad_column_or_window_is_one_line(tmp_path, extra, match):
                                      f"seeds: 5, verdict: v, {extra}}}}}\n")
     with pytest.raises(UserError, match=match):
         report.load(tmp_path / "r.yaml")
+
+
+ONE_SIDED = """
+required: []
+dropped: {}
+tables:
+  hard:
+    thesis: false
+    column: train_success
+    alternative: greater
+    rows: [a, b]
+    compare: [[b, a]]
+  below:
+    thesis: false
+    only_compare: true
+    alternative: less
+    rows: [a, b]
+    compare: [[b, a]]
+experiments:
+  a: {figure: "–", label: "slow", config: c.yaml, data: [data/slow], episode: 400, seeds: 5, verdict: "v"}
+  b: {figure: "–", label: "fast", config: c.yaml, data: [data/fast], episode: 400, seeds: 5, verdict: "v"}
+"""
+
+
+def test_a_table_can_name_its_column_test_one_sided_and_show_only_its_comparisons(tmp_path):
+    reg, res = _setup(tmp_path, ONE_SIDED)
+    res.write_text("<!-- report:hard -->\n<!-- /report:hard -->\n<!-- report:below -->\n<!-- /report:below -->\n")
+    assert report.run(reg, res, root=tmp_path) == []
+    text = res.read_text()
+    hard, below = text.split("<!-- report:below -->")
+    assert "400, train success" in hard and "one-sided (H1: a above b" in hard
+    assert "| experiment |" not in below and "one-sided (H1: a below b" in below
+    fast, slow = (report.values(replace(report.load(reg).experiments[k], column="train_success"), tmp_path)
+                  for k in ("b", "a"))
+    from asp_jax import stats
+    p_up, p_down = stats.permutation_p(fast, slow, "greater"), stats.permutation_p(fast, slow, "less")
+    assert f"| {p_up:.3f} |" in hard and f"| {p_down:.3f} |" in below and p_up + p_down >= 1.0
+
+
+@pytest.mark.parametrize("extra, match", [("alternative: up", "alternative 'up'"), ("colour: red", "unknown field"),
+                                          ("column: nope", "column 'nope'")])
+def test_a_bad_table_field_is_one_line(tmp_path, extra, match):
+    (tmp_path / "r.yaml").write_text("experiments: {a: {figure: F, label: l, config: c, data: d, episode: 1, "
+                                     f"seeds: 5, verdict: v}}}}\ntables: {{t: {{rows: [a], {extra}}}}}\n")
+    with pytest.raises(UserError, match=match):
+        report.load(tmp_path / "r.yaml")

@@ -19,6 +19,21 @@ def test_exact_permutation_p_probability_of_improvement_holm_and_iqm_by_hand():
     assert stats.iqm([0, 1, 2, 3, 100, 5, 6, 7]) == pytest.approx(4.0)  # mean of 2, 3, 5, 6
 
 
+def test_one_sided_permutation_p_by_hand():
+    # pooled (1, 2, 0, 0): the 6 splits' differences of means are 1.5, -0.5, -0.5, 0.5, 0.5, -1.5
+    assert stats.permutation_p([1, 2], [0, 0], "greater") == pytest.approx(1 / 6)
+    assert stats.permutation_p([1, 2], [0, 0], "less") == pytest.approx(1.0)
+    assert stats.permutation_p([0, 0], [1, 2], "less") == pytest.approx(1 / 6)
+    assert stats.permutation_p([1, 2], [0, 0]) == pytest.approx(2 / 6)
+    # 5 vs 5 with no overlap: one split of 252 is as extreme on one side
+    assert stats.permutation_p([6, 7, 8, 9, 10], [1, 2, 3, 4, 5], "greater") == pytest.approx(1 / 252)
+    res = stats.compare([("a", np.array([1, 2, 3, 4, 5.0]), "ref", np.array([6, 7, 8, 9, 10.0]))],
+                        alternative="greater")
+    assert res[0]["p"] == pytest.approx(1.0) and res[0]["verdict"] == "within noise"
+    with pytest.raises(ValueError, match="alternative"):
+        stats.permutation_p([1, 2], [0, 0], "two")
+
+
 def test_bootstrap_ci_is_seeded_holds_the_mean_and_is_a_point_for_constant_rows():
     x = [0.1, 0.35, 0.2, 0.9, 0.5]
     lo, hi = stats.bootstrap_ci(x)
