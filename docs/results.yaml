@@ -14,8 +14,7 @@
 # thesis: no thesis, reading or verdict columns), file (another file than RESULTS.md), brief (the README's).
 
 required: [fig6.2, fig6.4, fig6.7, fig6.9, fig7.1, fig7.4, fig7.6, fig7.8]
-dropped:
-  fig6.2: "no data directory in docs/data (the 1-D runs of 2026-12-13 kept only their summaries); to be rerun (issue 41)"
+dropped: {}
 
 tables:
   summary:
@@ -129,6 +128,7 @@ tables:
       - [her_fast_3000, ur3e_her_3000]
 
   maze_hard:
+    file: docs/HARD_SUBSPACES.md
     title: "The U-maze (issue 40 (c), docs/preregistration/maze.md): success on the 10 hard evaluation goals at episode 2,000, one Bob, 5 seeds"
     thesis: false
     alternative: greater
@@ -146,6 +146,7 @@ tables:
       - [maze_asp_curious_her, maze_her]
 
   maze_hard_below:
+    file: docs/HARD_SUBSPACES.md
     title: "The U-maze, hard goals: the pre-registration's mirrored tests (H1: the row below HER), the rows above"
     thesis: false
     only_compare: true
@@ -164,12 +165,14 @@ tables:
       - [maze_asp_curious_her, maze_her]
 
   maze_easy:
+    file: docs/HARD_SUBSPACES.md
     title: "The U-maze: success on the 40 other evaluation goals at episode 2,000 (the pre-registration's guard: at most 0.05 below HER)"
     thesis: false
     column: eval_success_easy
     rows: [maze_her, maze_her_focus, maze_random, maze_asp_her, maze_asp_4alices_her, maze_asp_bc_her, maze_vds_her, maze_mega_her, maze_asp_past_her, maze_asp_reset_her, maze_asp_curious_her]
 
   near_base_hard:
+    file: docs/HARD_SUBSPACES.md
     title: "The UR3e near the base (issue 40 (b), docs/preregistration/near_base.md): success on the 10 evaluation goals within 0.3 m of the base at episode 2,000, one Bob, 5 seeds"
     thesis: false
     alternative: greater
@@ -187,6 +190,7 @@ tables:
       - [near_base_asp_curious_her, near_base_her]
 
   near_base_hard_below:
+    file: docs/HARD_SUBSPACES.md
     title: "The UR3e near the base, hard goals: the mirrored tests (H1: the row below HER), the rows above"
     thesis: false
     only_compare: true
@@ -205,10 +209,45 @@ tables:
       - [near_base_asp_curious_her, near_base_her]
 
   near_base_easy:
+    file: docs/HARD_SUBSPACES.md
     title: "The UR3e near the base: success on the 40 other evaluation goals at episode 2,000 (the guard: at most 0.05 below HER)"
     thesis: false
     column: eval_success_easy
     rows: [near_base_her, near_base_her_focus, near_base_random, near_base_asp_her, near_base_asp_4alices_her, near_base_asp_bc_her, near_base_vds_her, near_base_mega_her, near_base_asp_past_her, near_base_asp_reset_her, near_base_asp_curious_her]
+
+  fig6_2:
+    title: "1-D point mass from the origin, Alice's reward structures (Fig. 6.2, §6.5.1): evaluation success at episode 400, 5 seeds"
+    rows: [fig6.2_time, fig6.2_sparse, fig6.2_sparse_window]
+    compare:
+      - [fig6.2_time, fig6.2_sparse]
+      - [fig6.2_time, fig6.2_sparse_window]
+      - [fig6.2_sparse_window, fig6.2_sparse]
+
+  box_hard:
+    file: docs/HARD_SUBSPACES.md
+    title: "The UR3e and an open box (issue 40 (a), docs/preregistration/box.md): success on the 10 evaluation goals inside the box at episode 2,000, one Bob, 5 seeds"
+    thesis: false
+    alternative: greater
+    rows: [box_her, box_her_focus]
+    compare:
+      - [box_her_focus, box_her]
+
+  box_hard_below:
+    file: docs/HARD_SUBSPACES.md
+    title: "The box, inside: the mirrored test (H1: the row below HER)"
+    thesis: false
+    only_compare: true
+    alternative: less
+    rows: [box_her, box_her_focus]
+    compare:
+      - [box_her_focus, box_her]
+
+  box_easy:
+    file: docs/HARD_SUBSPACES.md
+    title: "The box: success on the 40 goals outside it at episode 2,000 (the guard: at most 0.05 below HER)"
+    thesis: false
+    column: eval_success_easy
+    rows: [box_her, box_her_focus]
 
 experiments:
   fig6.4_default:
@@ -563,3 +602,24 @@ experiments:
     episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
   near_base_asp_curious_her: {figure: "–", label: "near base: curious Alice + HER relabelling", config: "near_base_asp_curious_her", data: [docs/data/near_base_asp_curious_her_2000ep],
     episode: 2000, seeds: 5, loop: vectorised, column: eval_success_hard, verdict: "not in the thesis"}
+
+  # Fig. 6.2, rerun 2026-12-22 (issue 41)
+  fig6.2_time: {figure: "Fig. 6.2", label: "1-D point mass, ASP, time reward", config: configs/pointmass_1d_time.yaml,
+    data: [docs/data/pointmass_1d_time_400ep], episode: 400, seeds: 5, loop: faithful, covers: [fig6.2],
+    thesis: {reading: "clearly outperforms the two other reward structures", section: "§6.5.1"},
+    verdict: "see its comparisons"}
+  fig6.2_sparse: {figure: "Fig. 6.2", label: "1-D point mass, ASP, sparse reward", config: configs/pointmass_1d_sparse.yaml,
+    data: [docs/data/pointmass_1d_sparse_400ep], episode: 400, seeds: 5, loop: faithful,
+    thesis: {reading: "below the time reward: Alice converges on one edge of the goal space", section: "§6.5.1"},
+    verdict: "see its comparisons"}
+  fig6.2_sparse_window: {figure: "Fig. 6.2", label: "1-D point mass, ASP, sparse reward + dynamic windowing",
+    config: configs/pointmass_1d_sparse_window.yaml, data: [docs/data/pointmass_1d_sparse_window_400ep], episode: 400,
+    seeds: 5, loop: faithful, thesis: {reading: "dynamic windowing does not improve the results", section: "§6.5.1"},
+    verdict: "see its comparison with the sparse reward"}
+
+  # issue 40 (a): the UR3e and an open box, pre-registered in docs/preregistration/box.md
+  box_her: {figure: "–", label: "box: HER", config: "box_her", data: [docs/data/box_her_2000ep],
+    episode: 2000, seeds: 5, loop: "–", column: eval_success_hard, verdict: "not in the thesis"}
+  box_her_focus: {figure: "–", label: "box: HER + failure-weighted goals", config: "box_her_focus",
+    data: [docs/data/box_her_focus_2000ep], episode: 2000, seeds: 5, loop: "–", column: eval_success_hard,
+    verdict: "not in the thesis"}
