@@ -607,7 +607,7 @@ experiments:
   fig6.2_time: {figure: "Fig. 6.2", label: "1-D point mass, ASP, time reward", config: configs/pointmass_1d_time.yaml,
     data: [docs/data/pointmass_1d_time_400ep], episode: 400, seeds: 5, loop: faithful, covers: [fig6.2],
     thesis: {reading: "clearly outperforms the two other reward structures", section: "§6.5.1"},
-    verdict: "see its comparisons"}
+    verdict: "not seen: the lowest mean, within noise of both (its comparisons)"}
   fig6.2_sparse: {figure: "Fig. 6.2", label: "1-D point mass, ASP, sparse reward", config: configs/pointmass_1d_sparse.yaml,
     data: [docs/data/pointmass_1d_sparse_400ep], episode: 400, seeds: 5, loop: faithful,
     thesis: {reading: "below the time reward: Alice converges on one edge of the goal space", section: "§6.5.1"},
