@@ -26,11 +26,13 @@ import jax
 import jax.numpy as jnp
 from brax.envs.base import Env, State
 
-__all__ = ["SUBSPACE_COLUMNS", "GoalEnv", "JaxEnv", "State", "sanitize_action", "flag_nan", "subspace_success"]
+__all__ = ["SUBSPACE_COLUMNS", "GoalEnv", "GoalSizes", "JaxEnv", "State", "flag_nan", "sanitize_action",
+           "subspace_success"]
 
 
-class JaxEnv(Env):
-    """A Brax ``Env`` stepped in plain JAX (no physics pipeline), its sizes from ``obs_dim`` and ``action_dim``."""
+class GoalSizes:
+    """Brax's ``observation_size`` / ``action_size`` from a goal env's ``obs_dim`` and ``action_dim`` (a mixin
+    before the Brax base class: ``JaxEnv`` and the UR3e's ``PipelineEnv``)."""
 
     @property
     def observation_size(self) -> int:
@@ -39,6 +41,10 @@ class JaxEnv(Env):
     @property
     def action_size(self) -> int:
         return self.action_dim
+
+
+class JaxEnv(GoalSizes, Env):
+    """A Brax ``Env`` stepped in plain JAX (no physics pipeline), its sizes from ``obs_dim`` and ``action_dim``."""
 
     @property
     def backend(self) -> str:

@@ -52,7 +52,7 @@ from brax.envs import register_environment
 from brax.envs.base import PipelineEnv
 from brax.io import mjcf
 
-from asp_jax.envs.base import SUBSPACE_COLUMNS, State, sanitize_action, subspace_success
+from asp_jax.envs.base import SUBSPACE_COLUMNS, GoalSizes, State, sanitize_action, subspace_success
 from asp_jax.envs.ur3e import task
 from asp_jax.envs.ur3e.chain import ChainDynamics
 
@@ -63,7 +63,7 @@ def load_mj_model(path=None) -> mujoco.MjModel:
     return mujoco.MjModel.from_xml_path(str(path or task.model_path()))
 
 
-class UR3e(PipelineEnv):
+class UR3e(GoalSizes, PipelineEnv):
     obs_dim = task.OBS_DIM
     goal_dim = task.GOAL_DIM
     action_dim = task.ACTION_DIM
@@ -105,15 +105,7 @@ class UR3e(PipelineEnv):
             sys_ = mjcf.load_model(mj)
         super().__init__(sys=sys_, backend="mjx", n_frames=task.N_FRAMES)
 
-    # -- Brax Env interface ---------------------------------------------------------------------
-    @property
-    def observation_size(self) -> int:
-        return self.obs_dim
-
-    @property
-    def action_size(self) -> int:
-        return self.action_dim
-
+    # -- Brax Env interface (observation_size / action_size: GoalSizes) -------------------------
     def reset(self, key: jax.Array, init: jax.Array | None = None, goal: jax.Array | None = None) -> State:
         k_init, k_goal = jax.random.split(key)
         if init is None:

@@ -215,7 +215,8 @@ def in_box(g, half: float = BOX_HALF):
 def links_hit_walls(chain, samples: int = 8, radius: float = LINK_RADIUS):
     """True where a capsule of ``radius`` around a segment of ``chain`` [..., P, 3] (consecutive points of
     the arm: CHAIN_BODIES' origins, then CHAIN_SITES) touches one of the box's walls; each segment is
-    checked at ``samples`` evenly spaced points (4.3 cm apart at most, the upper arm's 0.24 m)."""
+    checked at ``samples`` evenly spaced points (3.6 cm apart at most: the longest segment, forearm to
+    wrist 1, is 0.25 m)."""
     xp = _xp(chain)
     t = xp.linspace(0.0, 1.0, samples)[:, None]
     a, b = chain[..., :-1, None, :], chain[..., 1:, None, :]
