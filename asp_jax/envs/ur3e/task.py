@@ -221,10 +221,16 @@ def links_hit_walls(chain, samples: int = 8, radius: float = LINK_RADIUS):
     t = xp.linspace(0.0, 1.0, samples)[:, None]
     a, b = chain[..., :-1, None, :], chain[..., 1:, None, :]
     pts = (a * (1 - t) + b * t).reshape(chain.shape[:-2] + (-1, 3))  # [..., (P-1) samples, 3]
+    return xp.any(wall_distance(pts) < radius, axis=(-2, -1))
+
+
+def wall_distance(points):
+    """Distance of points [..., N, 3] to each of the box's walls [..., 4, N] (0 inside a wall)."""
+    xp = _xp(points)
     walls = xp.asarray(box_walls())
     lo, hi = walls[:, None, 0], walls[:, None, 1]  # [4, 1, 3]
-    gap = xp.maximum(xp.maximum(lo - pts[..., None, :, :], 0.0), pts[..., None, :, :] - hi)
-    return xp.any(xp.linalg.norm(gap, axis=-1) < radius, axis=(-2, -1))
+    gap = xp.maximum(xp.maximum(lo - points[..., None, :, :], 0.0), points[..., None, :, :] - hi)
+    return xp.linalg.norm(gap, axis=-1)
 
 
 def swept_chain(chain0, chain1):
@@ -256,8 +262,7 @@ def _evaluation_pool(g, region: str, hard: bool):
     if region == "box":  # inside: the core where the gripper fits; outside: off the box and its walls
         if hard:
             return in_box(g, BOX_CORE)
-        walls = box_walls()
-        in_wall = np.any(np.all((g[:, None] >= walls[None, :, 0]) & (g[:, None] <= walls[None, :, 1]), -1), -1)
+        in_wall = np.any(wall_distance(g) == 0.0, axis=0)
         return ~in_box(g) & ~in_wall & ~_rim(g)
     return is_hard(g, region) if hard else ~is_hard(g, region) & ~_rim(g)
 
