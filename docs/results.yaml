@@ -1,6 +1,6 @@
 # The registry of reported experiments (issue 41): `asp-jax report` writes RESULTS.md's generated tables
 # from it and docs/data; `asp-jax report --check` fails where they differ, where a required row has no
-# experiment, or where a row's data lack its seeds or episode (asp_jax/report.py).
+# experiment, or where a row's data lack its seeds or episode (asp_jax/apps/report.py).
 #
 # An experiment: figure (the thesis's), label, config, data (directories under docs/data; seed pieces of
 # one config combine), episode (compared there), seeds, loop (faithful: the thesis's one PPO update per
@@ -21,7 +21,7 @@ tables:
     title: "Evaluation success on the 20 evaluation goals (thesis §7.1; the point mass: its own evaluation), 5 seeds per row"
     rows: [fig6.4_default, fig6.4_two_alices, fig6.7_random_init, fig6.7_random_goals, fig6.9_asp, fig6.9_bc,
            fig7.1_dense_random, fig7.1_dense_asp, fig7.1_dense_asp_bc, fig7.4_random, fig7.4_asp, fig7.4_asp_bc,
-           fig7.6_window, fig7.6_window_randgoal, fig7.8_her]
+           fig7.6_window, fig7.6_window_randgoal, fig7.8_her, ur3e_her_stored]
     compare:
       - [fig6.4_two_alices, fig6.9_asp]
       - [fig6.7_random_init, fig6.7_random_goals]
@@ -42,6 +42,7 @@ tables:
            fig6.7_random_init, fig6.7_random_goals]
 
   pm_teachers:
+    file: docs/TEACHERS.md
     title: "2-D point mass from the fixed start, the updated Bob for every row (issue 20): goal teachers, 5 seeds, 4,000 episodes"
     thesis: false
     rows: [fig6.9_asp, pm_random, pm_her, pm_vds, pm_mega]
@@ -53,6 +54,7 @@ tables:
       - [pm_her, pm_random]
 
   pm_proposals:
+    file: docs/TEACHERS.md
     title: "2-D point mass from the fixed start, the updated Bob (issue 20): the thesis's proposals on ASP, 5 seeds, 4,000 episodes"
     thesis: false
     rows: [fig6.9_asp, pm_per, pm_stop_head, pm_demo, fig6.9_bc, fig6.4_two_alices, pm_svpg]
@@ -72,12 +74,14 @@ tables:
       - [dense_asp_bc_last5, dense_random_last5]
 
   ur3e_lengths:
-    title: "UR3e sparse: the faithful and the vectorised loop at 4,000 episodes, HER's training success, and the runs that went on"
+    title: "UR3e sparse: the faithful and the vectorised loop at 4,000 episodes, HER's two terminal rules and training success, and the runs that went on"
     rows: [fig7.4_asp, ur3e_asp_vec, ur3e_asp_vec_10000, fig7.4_asp_bc, ur3e_asp_bc_10000, ur3e_asp_bc_vec,
-           ur3e_asp_bc_vec_5800, fig7.8_her, ur3e_her_train, ur3e_her_10000]
+           ur3e_asp_bc_vec_5800, fig7.8_her, ur3e_her_train, ur3e_her_10000, ur3e_her_stored, ur3e_her_stored_train]
     compare:
       - [ur3e_asp_vec, fig7.4_asp]
       - [ur3e_asp_bc_vec, fig7.4_asp_bc]
+      - [ur3e_her_stored, fig7.8_her]
+      - [ur3e_her_stored_train, ur3e_her_train]
 
   ur3e_early:
     title: "UR3e sparse: ASP + BC against ASP at 2,000 episodes (the thesis: BC \"slightly increases the initial learning speed\"), 5 seeds"
@@ -97,6 +101,7 @@ tables:
       - [ur3e_stoprecorded, fig7.4_asp]
 
   ur3e_teachers:
+    file: docs/TEACHERS.md
     title: "UR3e sparse, Table B.5's Bob for every row but the last (Table 7.2's HER) (issue 20): goal teachers, 5 seeds, 4,000 episodes"
     thesis: false
     rows: [fig7.4_asp, ur3e_random_b5, ur3e_vds, ur3e_mega, ur3e_mega_target, ur3e_her_b5, ur3e_mega_her, fig7.8_her]
@@ -109,6 +114,7 @@ tables:
       - [fig7.8_her, ur3e_her_b5]
 
   ur3e_proposals:
+    file: docs/TEACHERS.md
     title: "UR3e sparse, Table B.5's Bob (issue 20): the thesis's proposals and several Alices, 5 seeds, 4,000 episodes"
     thesis: false
     rows: [fig7.4_asp, ur3e_stophead, ur3e_per, ur3e_demo, ur3e_iteration, ur3e_svpg, ur3e_four_alices]
@@ -394,7 +400,7 @@ experiments:
   fig7.8_her:
     figure: "Fig. 7.8, Table 7.2"
     label: "UR3e sparse, HER"
-    config: configs/ur3e_sparse_her.yaml
+    config: "ur3e_sparse_her + curriculum.her.terminal=success"
     data: [docs/data/ur3e_sparse_her]
     episode: 4000
     seeds: 5
@@ -469,12 +475,23 @@ experiments:
                          config: "configs/ur3e_sparse_asp_bc.yaml before issue 18", data: [docs/data/ur3e_sparse_asp_bc],
                          episode: 5800, seeds: 5, loop: vectorised, thesis: {reading: "~0.2"},
                          verdict: "past the thesis's likely length (4,000): not compared"}
-  ur3e_her_train: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, training success", config: configs/ur3e_sparse_her.yaml,
+  ur3e_her_train: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, training success", config: "ur3e_sparse_her + curriculum.her.terminal=success",
                    data: [docs/data/ur3e_sparse_her], episode: 4000, seeds: 5, column: train_success,
                    thesis: {reading: "stagnates around 0.8 (on its training episodes)", section: "§7.3.3", value: 0.8}}
-  ur3e_her_10000: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, 10,000 episodes", config: configs/ur3e_sparse_her.yaml,
+  ur3e_her_10000: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, 10,000 episodes", config: "ur3e_sparse_her + curriculum.her.terminal=success",
                    data: [docs/data/ur3e_sparse_her], episode: 10000, seeds: 5, thesis: {reading: "stagnates around 0.8"},
                    verdict: "past the thesis's likely length (4,000): not compared"}
+  # -- issue 41: the HER config as it is (her.terminal: stored, as SB3's HerReplayBuffer), run in two seed pieces
+  ur3e_her_stored: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, stored termination (the config as it is)",
+                    config: configs/ur3e_sparse_her.yaml,
+                    data: [docs/data/ur3e_sparse_her_4000ep_seeds01, docs/data/ur3e_sparse_her_4000ep_seeds234],
+                    episode: 4000, seeds: 5,
+                    thesis: {reading: "stagnates around 0.8 (on its training episodes)", section: "§7.3.3", value: 0.8}}
+  ur3e_her_stored_train: {figure: "Fig. 7.8, Table 7.2", label: "UR3e sparse, HER, stored termination, training success",
+                          config: configs/ur3e_sparse_her.yaml,
+                          data: [docs/data/ur3e_sparse_her_4000ep_seeds01, docs/data/ur3e_sparse_her_4000ep_seeds234],
+                          episode: 4000, seeds: 5, column: train_success,
+                          thesis: {reading: "stagnates around 0.8 (on its training episodes)", section: "§7.3.3", value: 0.8}}
 
   # -- UR3e sparse at 2,000 episodes: BC's initial learning speed
   ur3e_asp_2000: {figure: "Fig. 7.4", label: "ASP at 2,000, faithful", config: configs/ur3e_sparse_asp.yaml,
@@ -548,11 +565,11 @@ experiments:
   # -- the fast HER recipe (issue 17) against Table 7.2's config
   her_fast_1000: {figure: "–", label: "fast recipe at 1,000", config: configs/ur3e_sparse_her_fast.yaml,
                   data: [docs/data/ur3e_sparse_her_fast], episode: 1000, seeds: 5, verdict: "not in the thesis"}
-  ur3e_her_1000: {figure: "Fig. 7.8", label: "Table 7.2's HER at 1,000", config: configs/ur3e_sparse_her.yaml,
+  ur3e_her_1000: {figure: "Fig. 7.8", label: "Table 7.2's HER at 1,000", config: "ur3e_sparse_her + curriculum.her.terminal=success",
                   data: [docs/data/ur3e_sparse_her], episode: 1000, seeds: 5, verdict: "not in the thesis"}
   her_fast_3000: {figure: "–", label: "fast recipe at 3,000", config: configs/ur3e_sparse_her_fast.yaml,
                   data: [docs/data/ur3e_sparse_her_fast], episode: 3000, seeds: 5, verdict: "not in the thesis"}
-  ur3e_her_3000: {figure: "Fig. 7.8", label: "Table 7.2's HER at 3,000", config: configs/ur3e_sparse_her.yaml,
+  ur3e_her_3000: {figure: "Fig. 7.8", label: "Table 7.2's HER at 3,000", config: "ur3e_sparse_her + curriculum.her.terminal=success",
                   data: [docs/data/ur3e_sparse_her], episode: 3000, seeds: 5, verdict: "not in the thesis"}
 
   # issue 40 (c): the point-mass U-maze, pre-registered in docs/preregistration/maze.md (one Bob, 5 seeds x 2,000)
