@@ -7,10 +7,10 @@ field, the value and what is allowed (:class:`ConfigError`).
 
 Sections (thesis names in brackets):
 - ``env``: which environment and its task options (§4.1).
-- ``ppo``: Alice's learner [Tables 5.1, 6.1, 7.1]. Also the learner of single-task PPO runs.
-- ``td3``: Bob's learner [Tables 5.3, 6.1, 7.1, 7.2]. Also the learner of single-task TD3/DDPG runs.
+- ``ppo``: Alice's learner [Tables 5.1, 6.1, 7.1].
+- ``td3``: Bob's learner [Tables 5.3, 6.1, 7.1, 7.2].
 - ``curriculum``: who chooses Bob's goals, ``name``: a registered teacher (``asp_jax.curricula``: ``random``,
-  ``asp``, ``her``, ``vds``, ``mega``), or ``none`` for single-task envs such as Pendulum. The teacher's own
+  ``asp``, ``her``, ``vds``, ``mega``, ...). The teacher's own
   options are the section of its name (``curriculum: {name: asp, asp: {alice_reward: time}}``), a dataclass
   its module defines and registers (``register_teacher``: also its cross-checks), so this module names no
   teacher option; ``her`` holds HER relabelling (§7.3.3), read where Bob's minibatches are relabelled. A
@@ -87,8 +87,8 @@ def _f(default, *, doc: str = "", lo=None, hi=None, lo_open=False, hi_open=False
     return field(default=default, metadata=meta)
 
 
-ENV_NAMES = ["pointmass", "maze", "ur3e", "pendulum"]  # asp_jax.envs.register adds a new env's name
-CURRICULA = ["none"]  # and every registered teacher (register_teacher; the built-ins on first use, teacher_schema)
+ENV_NAMES = ["pointmass", "maze", "ur3e"]  # asp_jax.envs.register adds a new env's name
+CURRICULA: list[str] = []  # every registered teacher (register_teacher; the built-ins on first use, teacher_schema)
 option = _f  # a teacher's options class declares its fields with it (e.g. asp_jax.curricula.asp.ASPConfig)
 
 
@@ -113,7 +113,7 @@ def register_teacher(name: str, schema: TeacherSchema) -> None:
 
 
 def teacher_schema(name: str) -> TeacherSchema:
-    """The registered schema of teacher ``name`` (an empty one for ``none`` and unknown names). The built-in
+    """The registered schema of teacher ``name`` (an empty one for unknown names). The built-in
     teachers register when ``asp_jax.curricula`` is imported, which this does on first use: the config
     layer holds the registry, the teachers fill it, and no module imports the other at load."""
     if "asp_jax.curricula" not in sys.modules:
@@ -163,8 +163,6 @@ class PPOConfig:
     shared_trunk: bool = _f(False, doc="policy and value heads on shared hidden layers (the thesis's Alice, SB3 "
                                        "1.x's shared MlpPolicy) instead of separate networks")
     max_steps: int = _f(100, lo=1, doc="Alice's time limit (steps)")
-    # Single-task PPO (Pendulum, Table 5.1): rollout length per env between updates.
-    rollout_steps: int = _f(2048, lo=1)
     normalize_advantages: bool = _f(True)
 
 
@@ -259,7 +257,6 @@ class TrainConfig:
         (), lo=0, doc="train only these seed indices of the config's train.seeds (values seed + i), e.g. [3, 4] "
                       "to split a 5-seed run over sittings; each equals the same seed trained with the others; "
                       "[] = all")
-    agent: str = _f("td3", choices=("td3", "ppo"), doc="single-task runs (curriculum none): which learner")
     eval_every: int = _f(100, lo=1, doc="episodes per seed between evaluations")
     eval_goals: int = _f(20, lo=1)
     checkpoint_every: int = _f(1, lo=0, doc="evaluations between checkpoints (0 = only at the end)")
@@ -452,9 +449,16 @@ def migrate(data: dict) -> tuple[dict, list[str]]:
     layout, and one line per key moved or dropped. A key of a teacher other than the chosen one (or of HER
     relabelling where nothing relabels) was ignored by the run, so it is dropped; its note says so unless it
     held its default (resolved configs hold every key). A mapping in today's layout comes back unchanged."""
-    cur = data.get("curriculum") if isinstance(data, dict) else None
-    if not isinstance(cur, dict):
+    if not isinstance(data, dict):
         return data, []
+    dropped = []
+    for (sec, key), new in BENCH_ONLY.items():
+        if isinstance(data.get(sec), dict) and key in data[sec] and not isinstance(data.get("single_task"), dict):
+            data = {**data, sec: {k: v for k, v in data[sec].items() if k != key}}
+            dropped.append(f"{sec}.{key} dropped: only single-task runs read it (now {new}, bench/single_task.py)")
+    cur = data.get("curriculum")
+    if not isinstance(cur, dict) or cur.get("name") == "none":
+        return data, dropped
     name = cur.get("name", "random")
     schema = teacher_schema(name) if isinstance(name, str) else TeacherSchema()
     relabels = cur.get("hindsight") is True or schema.relabels
@@ -473,23 +477,14 @@ def migrate(data: dict) -> tuple[dict, list[str]]:
         default = next(f.default for f in dataclasses.fields(cls) if f.name == fld)
         if value != default:
             notes.append(f"curriculum.{key} = {value!r} dropped: teacher {name!r} ignores it (and the run did)")
-    return {**data, "curriculum": new}, notes
+    return {**data, "curriculum": new}, dropped + notes
 
 
 def _cross_checks(cfg: Config, source: str) -> None:
     """Constraints between fields."""
     e, c = cfg.env, cfg.curriculum
-    if e.name == "pendulum" and c.name != "none":
-        raise ConfigError(f"{source}: curriculum.name = {c.name!r}: pendulum is not goal-conditioned; use 'none'")
-    if e.name != "pendulum" and c.name == "none":
-        raise ConfigError(
-            f"{source}: curriculum.name = 'none': env {e.name!r} is goal-conditioned; use random, asp or her"
-        )
-    if c.hindsight and (c.name == "none" or c.her.k < 1):
-        raise ConfigError(
-            f"{source}: curriculum.hindsight = true needs a goal-conditioned curriculum and curriculum.her.k >= 1"
-            f" (got name {c.name!r}, her.k {c.her.k})"
-        )
+    if c.hindsight and c.her.k < 1:
+        raise ConfigError(f"{source}: curriculum.hindsight = true needs curriculum.her.k >= 1 (got {c.her.k})")
     if e.name in ("pointmass", "maze") and e.reward != "sparse":
         raise ConfigError(f"{source}: env.reward = {e.reward!r}: the {e.name} has only the 'sparse' reward")
     check = teacher_schema(c.name).check
@@ -516,7 +511,31 @@ def _cross_checks(cfg: Config, source: str) -> None:
         )
 
 
+SINGLE_TASK = ("single-task learner validation (Pendulum) lives in bench/ (python bench/validate_learners.py, "
+               "bench/single_task.py), not in asp-jax, which trains goal curricula")
+# keys of single-task runs before they left the core config (issue 38); a resolved config held the first two
+BENCH_ONLY = {("train", "agent"): "single_task.agent", ("ppo", "rollout_steps"): "single_task.rollout_steps"}
+
+
+def _refuse_single_task(data: dict, source: str) -> None:
+    cur, env = data.get("curriculum"), data.get("env")
+    if "single_task" in data or (isinstance(cur, dict) and cur.get("name") == "none") or (
+            isinstance(env, dict) and env.get("name") == "pendulum" and "pendulum" not in ENV_NAMES):
+        raise ConfigError(f"{source}: {SINGLE_TASK}")
+    for (sec, key), new in BENCH_ONLY.items():
+        if isinstance(data.get(sec), dict) and key in data[sec]:
+            raise ConfigError(f"{source}: {sec}.{key} is now {new} of bench/single_task.py ({SINGLE_TASK}); "
+                              "remove it ('asp-jax config --migrate FILE')")
+
+
+def build(cls, data: Any, prefix: str, source: str):
+    """A validated ``cls`` (a dataclass of ``option`` fields) from a mapping: a section of a config that
+    another module owns (a teacher's, ``bench/single_task.py``'s)."""
+    return _build(cls, data, prefix, source)
+
+
 def from_dict(data: dict | None, source: str = "<dict>") -> Config:
+    _refuse_single_task(data or {}, source)
     cfg = _build(Config, data or {}, "", source)
     _cross_checks(cfg, source)
     return cfg
@@ -651,5 +670,5 @@ def field_docs(cls=Config, prefix: str = "") -> list[tuple[str, Any, str, str]]:
 __all__ = [
     "Config", "ConfigError", "CurriculumConfig", "EnvConfig", "HERConfig", "PPOConfig", "TD3Config", "TeacherSchema",
     "TrainConfig", "apply_overrides", "dump", "field_docs", "from_dict", "load", "migrate", "option", "read",
-    "register_teacher", "teacher_schema", "to_dict",
+    "register_teacher", "teacher_schema", "to_dict", "build",
 ]

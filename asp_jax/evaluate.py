@@ -3,7 +3,7 @@ deterministic policy.
 
 ``evaluate_bob`` is pure JAX and runs inside the compiled training program. Its goals come from
 ``eval_key(seed, index)``, so the trainer's evaluation ``index`` can be reproduced from a checkpoint
-(``asp-jax eval``, ``asp_jax.eval_cmd``, does, and its test checks it).
+(``asp-jax eval``, ``asp_jax.apps.eval_cmd``, does, and its test checks it).
 """
 
 from __future__ import annotations

@@ -58,10 +58,6 @@ def table_columns() -> tuple[str, ...]:
     return tuple(c for c in known_columns() if c not in ("seed", "episode", "env_steps", "wall_time"))
 
 
-SINGLE_TASK = ("curriculum.name = 'none' (single-task Pendulum) is learner validation, not a curriculum run: "
-               "python bench/validate_learners.py")
-
-
 # -- config --------------------------------------------------------------------------------------------
 
 
@@ -70,10 +66,7 @@ def read_config(run_dir: Path, overrides: dict | None = None) -> C.Config:
     path = Path(run_dir) / "config.yaml"
     if not path.is_file():
         raise RunError(f"{run_dir}: no config.yaml; is this a run directory written by 'asp-jax train'?")
-    cfg = C.load(path, overrides, old_layout=True)  # a run of before issue 38's config sections still reads
-    if cfg.curriculum.name == "none":
-        raise RunError(f"{run_dir}: {SINGLE_TASK}")
-    return cfg
+    return C.load(path, overrides, old_layout=True)  # a run of before issue 38's config sections still reads
 
 
 def read_config_dict(run_dir: Path) -> dict:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import json
 import math
 import platform
 import time
@@ -57,25 +56,37 @@ def default_run_dir(cfg: C.Config) -> Path:
 
 # ---------------------------------------------------------------------------------------------------
 
+BAR = "bar"  # run's and resume's default progress_fn: a ProgressBar
 
-def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots: bool = True,
-        devices: int | None = None, seeds: list[int] | None = None, init_hook=None,
-        split_episodes: bool = False, traced_train_freq: bool = False, progress_fn=None) -> dict:
+
+def run(cfg: C.Config, out_dir: Path | None = None, progress_fn=BAR, devices: int | None = None,
+        split_episodes: bool = False) -> dict:
     """Trains ``cfg`` (all seeds in one program) into ``out_dir``; returns the summary.
 
     ``progress_fn(info) -> bool | None`` is called after every chunk (as Brax's ``progress_fn``) with
-    ``info = {"chunk", "episodes", "env_steps", "wall_time", "compile_seconds", "eval_success", "rows"}``
-    (``eval_success``: one value per seed; ``rows``: this chunk's metrics rows). Returning ``False`` stops
-    the run after that chunk, with a checkpoint, so ``resume`` can continue it; the summary then says
-    ``"stopped_early": true``.
+    ``info = {"chunk", "chunks", "episodes", "episodes_total", "env_steps", "env_steps_per_second",
+    "wall_time", "compile_seconds", "eval_success", "rows"}`` (``eval_success``: one value per seed;
+    ``rows``: this chunk's metrics rows). Returning ``False`` stops the run after that chunk, with a
+    checkpoint, so ``resume`` can continue it; the summary then says ``"stopped_early": true``. The default
+    is a progress bar (``ProgressBar``), ``None`` is silent, and ``chain(ProgressBar(), f)`` does both.
 
     ``devices``: how many of jax's devices the seed axis is split over (None: all; see ``sharding.train_mesh``);
-    the result does not depend on it (tested). ``seeds`` and ``init_hook(state, prog) -> state`` are for
-    ``asp_jax.sweep`` (explicit seeds, per-seed hyperparameters written after init; ``traced_train_freq``
-    when the hook writes per-seed ``train_freq`` values); such a run is marked in ``sweep_group.json`` and
-    cannot be resumed."""
-    if cfg.curriculum.name == "none":
-        raise RunError(rundir.SINGLE_TASK)
+    the result does not depend on it (tested)."""
+    return _start(cfg, out_dir, progress_fn, devices, split_episodes)
+
+
+def run_group(cfg: C.Config, out_dir: Path, seeds: list[int], init_hook=None, traced_train_freq: bool = False,
+              progress_fn=None, devices: int | None = None) -> dict:
+    """``run`` for a group of ``asp_jax.apps.sweep``: explicit seed values, and ``init_hook(state, prog) ->
+    state`` writing per-seed hyperparameters after init (``traced_train_freq`` when it writes per-seed
+    ``train_freq``). The run is marked in ``sweep_group.json`` and cannot be resumed."""
+    if len(seeds) != cfg.train.seeds:
+        raise ValueError(f"{len(seeds)} seeds given for train.seeds = {cfg.train.seeds}")
+    return _start(cfg, out_dir, progress_fn, devices, False, seeds, init_hook, traced_train_freq)
+
+
+def _start(cfg, out_dir, progress_fn, devices, split_episodes, seeds=None, init_hook=None,
+           traced_train_freq=False) -> dict:
     out_dir = Path(out_dir or default_run_dir(cfg))
     prog, mesh = build_sharded(cfg, devices, split_episodes, traced_train_freq)
     # before the run directory exists: a buffer that cannot fit leaves nothing behind
@@ -84,20 +95,17 @@ def run(cfg: C.Config, out_dir: Path | None = None, progress: bool = True, plots
                         extra=prog.side_buffer_bytes() * seeds_here)
     rundir.create(out_dir, cfg, versions(), write=is_main_process())
     if seeds is not None:
-        if len(seeds) != cfg.train.seeds:
-            raise ValueError(f"{len(seeds)} seeds given for train.seeds = {cfg.train.seeds}")
         if is_main_process():
             rundir.write_json(out_dir, "sweep_group.json", {"seeds": [int(s) for s in seeds]})
         seeds = place(np.asarray(seeds, np.int32), mesh)
     else:
         seeds = place(seed_array(cfg), mesh)
     state = init_state(prog, mesh, seeds, init_hook)
-    return _loop(prog, state, seeds, out_dir, start_chunk=0, progress=progress, plots=plots, mesh=mesh,
-                 progress_fn=progress_fn)
+    return _loop(prog, state, seeds, out_dir, 0, _progress(progress_fn), mesh=mesh)
 
 
-def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: int | None = None,
-           split_episodes: bool = False, episodes: int | None = None, progress_fn=None) -> dict:
+def resume(run_dir: Path, progress_fn=BAR, episodes: int | None = None, devices: int | None = None,
+           split_episodes: bool = False) -> dict:
     """Continues the run in ``run_dir`` from its latest checkpoint. ``episodes`` (per seed) extends (or
     shortens, down to what the checkpoint holds) the run; nothing else of the saved config can change.
     The program does not depend on the episode total beyond the number of chunks, so a run extended
@@ -121,8 +129,8 @@ def resume(run_dir: Path, progress: bool = True, plots: bool = True, devices: in
         rundir.truncate(run_dir, episodes_done)
         if episodes is not None:
             rundir.write_config(run_dir, cfg)
-    return _loop(prog, state, seeds, run_dir, start_chunk=chunk, progress=progress, plots=plots,
-                 wall_offset=float(meta.get("wall_time", 0.0)), mesh=mesh, progress_fn=progress_fn)
+    return _loop(prog, state, seeds, run_dir, chunk, _progress(progress_fn),
+                 wall_offset=float(meta.get("wall_time", 0.0)), mesh=mesh)
 
 
 def restore(run_dir: Path) -> tuple[Program, object, int]:
@@ -227,20 +235,17 @@ def compile_chunk(prog, state, seeds, mesh=None):
     return compiled, time.perf_counter() - t0
 
 
-def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, plots: bool,
-          wall_offset: float = 0.0, mesh=None, progress_fn=None) -> dict:
+def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress_fn, wall_offset: float = 0.0,
+          mesh=None) -> dict:
     cfg = prog.cfg
     main = is_main_process()
-    with _compiling(progress and main):
+    with getattr(progress_fn, "compiling", contextlib.nullcontext)():
         compiled, compile_s = compile_chunk(prog, state, seeds, mesh)
     seeds_np = np.asarray(fetch(seeds))
     rows = rundir.read_rows(out_dir) if main else []
     steps_at_start = int(np.sum(fetch(jax.jit(jax.vmap(prog.total_env_steps))(state))))
     t_start = time.perf_counter()
     steps_run = 0
-    bar = _Progress(progress and main, total=cfg.train.episodes, done=start_chunk * cfg.train.eval_every,
-                    label=cfg.name)
-    last_eval = None
     stopped = False
     ckpt_every = cfg.train.checkpoint_every
     for c in range(start_chunk, prog.num_chunks):
@@ -252,22 +257,21 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
             rows += new_rows
             rundir.write_rows(out_dir, rows, prog.metric_columns)
             rundir.write_curriculum(out_dir, out, prog.iterations_per_chunk * prog.num_envs)
+        # env steps of Bob and the teacher, all seeds, since this process started
+        steps_run = int(np.sum(out["env_steps"]) + np.sum(out["teacher_env_steps"])) - steps_at_start
         if progress_fn is not None:
-            info = {"chunk": c + 1, "episodes": (c + 1) * cfg.train.eval_every, "wall_time": wall,
+            info = {"chunk": c + 1, "chunks": prog.num_chunks, "episodes": (c + 1) * cfg.train.eval_every,
+                    "episodes_total": cfg.train.episodes, "name": cfg.name, "wall_time": wall,
                     "env_steps": np.asarray(out["env_steps"]), "compile_seconds": compile_s,
+                    "env_steps_per_second": steps_run / max(time.perf_counter() - t_start, 1e-9),
                     "eval_success": np.asarray(out["eval"]["success"]), "rows": new_rows}
             stopped = progress_fn(info) is False
         last = c + 1 == prog.num_chunks or stopped
         if last or (ckpt_every and (c + 1) % ckpt_every == 0):
             rundir.save_checkpoint(out_dir, c + 1, state, cfg, wall, STATE_LAYOUT)
-        # env steps of Bob and the teacher, all seeds, since this process started
-        steps_run = int(np.sum(out["env_steps"]) + np.sum(out["teacher_env_steps"])) - steps_at_start
-        last_eval = np.asarray(out["eval"]["success"])
-        rate = steps_run / max(time.perf_counter() - t_start, 1e-9)
-        bar.update(cfg.train.eval_every, last_eval, rate)
         if stopped:
             break
-    bar.close()
+    getattr(progress_fn, "close", lambda: None)()
     run_s = time.perf_counter() - t_start
     if not main:
         return {"name": cfg.name, "run_dir": str(out_dir), "process_index": jax.process_index()}
@@ -276,8 +280,6 @@ def _loop(prog, state, seeds, out_dir: Path, start_chunk: int, progress: bool, p
     if stopped:
         summary["stopped_early"] = True
     rundir.write_json(out_dir, "summary.json", summary)
-    if plots:
-        summary["plots"] = _plots(out_dir)
     return summary
 
 
@@ -294,76 +296,79 @@ def _summary(cfg, out_dir, rows, compile_s, run_s, env_steps_run) -> dict:
     }
 
 
-def _plots(out_dir: Path) -> list[str]:
-    try:
-        from asp_jax import plots  # matplotlib: only when plotting
-    except ImportError:
-        return []
-    return [str(p) for p in plots.plot_runs([out_dir], out_dir / "plots")]
-
-
-def print_summary(summary: dict) -> None:
-    from rich.console import Console  # rich: only for the terminal
-    from rich.table import Table
-
-    t = Table(title=f"asp-jax: {summary.get('name', '')}", show_header=False)
-    for k, v in summary.items():
-        if k == "plots":
-            continue
-        t.add_row(k, f"{v:.3f}" if isinstance(v, float) else str(v))
-    console = Console()
-    console.print(t)
-    for p in summary.get("plots", []):
-        console.print(f"plot: {p}")
-
-
 COMPILING = "compiling the training program (the first run of a config; cached afterwards)"
 
 
-@contextlib.contextmanager
-def _compiling(enabled: bool):
-    """While the chunk compiles: a spinner with the seconds elapsed (a terminal), or a line before and after."""
-    if not enabled:
-        yield
-        return
-    import sys
-
-    t0 = time.perf_counter()
-    if sys.stdout.isatty():
-        from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
-
-        with Progress(SpinnerColumn(), TextColumn(COMPILING), TimeElapsedColumn(), transient=True) as bar:
-            bar.add_task("compile", total=None)
-            yield
-    else:
-        print(COMPILING + " ...", flush=True)
-        yield
-    print(f"compiled in {time.perf_counter() - t0:.1f} s", flush=True)
+def _progress(progress_fn):
+    return ProgressBar() if progress_fn == BAR else progress_fn
 
 
-class _Progress:
-    """A rich progress bar (episodes per seed), or one log line per chunk when not interactive."""
+class ProgressBar:
+    """The default ``progress_fn``: while the chunk compiles, a spinner with the seconds elapsed; then a
+    rich progress bar (episodes per seed, env steps/s, evaluation success mean ± std over seeds). Without a
+    terminal, a line before and after compiling and the bar's final state. Only process 0 prints."""
 
-    def __init__(self, enabled: bool, total: int, done: int, label: str):
-        self.enabled, self.total, self.done = enabled, total, done
+    def __init__(self):
         self.bar = None
-        if enabled:
+        self.tty = __import__("sys").stdout.isatty()
+        self.enabled = is_main_process()
+
+    @contextlib.contextmanager
+    def compiling(self):
+        if not self.enabled:
+            yield
+            return
+        t0 = time.perf_counter()
+        if self.tty:
+            from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+            with Progress(SpinnerColumn(), TextColumn(COMPILING), TimeElapsedColumn(), transient=True) as bar:
+                bar.add_task("compile", total=None)
+                yield
+        else:
+            print(COMPILING + " ...", flush=True)
+            yield
+        print(f"compiled in {time.perf_counter() - t0:.1f} s", flush=True)
+
+    def __call__(self, info: dict) -> None:
+        if not self.enabled:
+            return
+        ev = f"{np.mean(info['eval_success']):.2f}±{np.std(info['eval_success']):.2f}"
+        rate = info["env_steps_per_second"]
+        if self.bar is None:
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
             self.bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
                                 TextColumn("episodes  {task.fields[rate]}  eval {task.fields[ev]}"),
                                 TimeRemainingColumn())
             self.bar.start()
-            self.task = self.bar.add_task(label, total=total, completed=done, rate="-", ev="-")
-
-    def update(self, n: int, eval_success: np.ndarray, rate: float) -> None:
-        self.done += n
-        ev = f"{np.mean(eval_success):.2f}±{np.std(eval_success):.2f}"
-        if self.bar is not None:
-            self.bar.update(self.task, advance=n, rate=f"{rate:,.0f} env steps/s", ev=ev)
-        else:
-            print(json.dumps({"episode": self.done, "env_steps_per_s": round(rate, 1), "eval_success": ev}))
+            self.task = self.bar.add_task(info["name"], total=info["episodes_total"], completed=0, rate="-", ev="-")
+        self.bar.update(self.task, completed=info["episodes"], rate=f"{rate:,.0f} env steps/s", ev=ev)
 
     def close(self) -> None:
         if self.bar is not None:
             self.bar.stop()
+
+
+class chain:  # noqa: N801  (used as a function)
+    """``chain(f, g, ...)``: one ``progress_fn`` calling each in turn; ``False`` from any stops the run.
+    ``compiling`` and ``close`` reach the members that have them."""
+
+    def __init__(self, *fns):
+        self.fns = [_progress(f) for f in fns if f is not None]
+
+    @contextlib.contextmanager
+    def compiling(self):
+        with contextlib.ExitStack() as stack:
+            for f in self.fns:
+                if hasattr(f, "compiling"):
+                    stack.enter_context(f.compiling())
+            yield
+
+    def __call__(self, info: dict) -> bool | None:
+        results = [f(info) for f in self.fns]
+        return False if any(r is False for r in results) else None
+
+    def close(self) -> None:
+        for f in self.fns:
+            getattr(f, "close", lambda: None)()

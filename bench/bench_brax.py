@@ -8,7 +8,7 @@ states, 200-step episodes, success within 0.05 m:
   ``configs/ur3e_sparse_random.yaml``), N seeds in one program.
 - ``asp-her-N`` (``--task sparse`` only): asp_jax's HER + TD3, ``configs/ur3e_sparse_her_fast.yaml``.
   Brax has no HER: its rows learn from the env's own reward only.
-- ``brax-ppo-N`` / ``brax-sac-N``: ``brax.training.agents.{ppo,sac}`` through ``asp_jax.brax_compat`` on
+- ``brax-ppo-N`` / ``brax-sac-N``: ``brax.training.agents.{ppo,sac}`` through ``asp_jax.apps.brax_compat`` on
   ``UR3ePlayground(reward=task, init="random")`` (obs = observation || goal, Playground's wrapper with
   ``full_reset=True``, so each episode draws a new goal); N seeds as N processes at once (as
   bench_time_to_success.py runs SB3's), each seed one ``train`` call.
@@ -98,8 +98,8 @@ def worker_brax(out: Path, algo: str, task: str, seed: int, budget: float, t_lau
     import jax
     from brax.training import acting
 
-    from asp_jax import brax_compat
-    from asp_jax.envs.ur3e.playground import UR3ePlayground
+    from asp_jax.apps import brax_compat
+    from asp_jax.apps.playground import UR3ePlayground
     from asp_jax.evaluate import eval_key, evaluate_bob
 
     env = UR3ePlayground(config_overrides={"reward": task, "init": "random"})

@@ -15,7 +15,7 @@ b_program      the training program (``train.build_sharded`` / ``init_state`` / 
                configs/ur3e_sparse_her.yaml with 5 and with 100 seeds in one program: compile, one warm-up
                chunk, then timed chunks (steady state); episodes/s, env steps/s, the full run's projected
                wall time (init + compile + chunks x median chunk) and the 100-seed / 5-seed chunk cost.
-c_sweep        ``asp_jax.sweep.run`` (what ``asp-jax sweep`` calls) with 32 trials of the traced space: one
+c_sweep        ``asp_jax.apps.sweep.run`` (what ``asp-jax sweep`` calls) with 32 trials of the traced space: one
                vmapped program; two evaluations' worth of episodes; wall time, compile, trial-episodes/s.
 d_fast         the fast UR3e HER config (``--fast-config``, default configs/ur3e_sparse_her_fast.yaml) with 5
                seeds until the mean eval success over seeds reaches 0.8: wall-clock from building the
@@ -412,7 +412,7 @@ def part_b(sz: dict, part: Part, args) -> None:
 
 # -- part c: the sweep as one vmapped program ---------------------------------------------------------
 def part_c(sz: dict, part: Part, args) -> None:
-    from asp_jax import sweep
+    from asp_jax.apps import sweep
 
     part.set("backend", _backend())
     base = _load_cfg(sz["program_config"])

@@ -1,6 +1,6 @@
 """Gymnasium UR3e env and Stable-Baselines3 vs asp_jax: env throughput, HER + TD3 end to end, memory.
 
-(a) ``throughput``: env steps/s of the Gymnasium env (``asp_jax.gym.UR3eReachEnv``, MuJoCo C, one env;
+(a) ``throughput``: env steps/s of the Gymnasium env (``asp_jax.apps.gym.UR3eReachEnv``, MuJoCo C, one env;
     and SB3's ``DummyVecEnv`` of N), MJX batched (``bench_env.bench_mjx``: AOT-compiled ``vmap(env.step)``
     under ``lax.scan``, compile time apart) and ``mujoco.rollout`` on all cores (``bench_env.bench_c``, no
     env logic), same model, same process; ratios printed. 1 env step = 10 physics steps.
@@ -54,7 +54,7 @@ def bench_gym(steps: int, seed: int = 0) -> dict:
     """One ``UR3eReachEnv`` (no wrappers), random actions, reset on termination."""
     import numpy as np
 
-    from asp_jax.gym import UR3eReachEnv
+    from asp_jax.apps.gym import UR3eReachEnv
 
     env = UR3eReachEnv()
     env.reset(seed=seed)
@@ -78,7 +78,7 @@ def bench_vec(n: int, steps: int, seed: int = 0) -> dict | None:
     import gymnasium
     import numpy as np
 
-    import asp_jax.gym  # noqa: F401  (registers the ids)
+    import asp_jax.apps.gym  # noqa: F401  (registers the ids)
 
     venv = DummyVecEnv([lambda: gymnasium.make("asp_jax/UR3eReach-v0") for _ in range(n)])
     venv.seed(seed)
@@ -180,7 +180,7 @@ def worker_asp(out: Path, seeds: int, num_envs: int, budget: float) -> None:
 
     def target():
         try:
-            train.run(cfg, run_dir, progress=False, plots=False)
+            train.run(cfg, run_dir, progress_fn=None)
         except BaseException as e:  # noqa: BLE001 - reported by the parent
             err.append(repr(e))
 
@@ -221,7 +221,7 @@ def worker_sb3(out: Path, budget: float, seed: int = 0, torch_threads: int | Non
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.noise import NormalActionNoise
 
-    import asp_jax.gym as G
+    import asp_jax.apps.gym as G
 
     if torch_threads:
         torch.set_num_threads(torch_threads)

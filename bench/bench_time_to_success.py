@@ -14,12 +14,13 @@ deterministic policy (§7.1). Runs (``--runs``, each in its own process, one aft
 - ``asp-thesis-N``: ``configs/ur3e_sparse_her.yaml`` (Table 7.2) with N seeds in one program.
 - ``asp-fast-N``: ``configs/ur3e_sparse_her_fast.yaml`` with N seeds in one program.
 
-N = 1 or 5. A suffix ``-sK`` runs seed K alone (``asp-fast-1-s2``; N must be 1), so ``--runs asp-fast-1-s0
-asp-fast-1-s1 asp-fast-1-s2 sb3-fast-1-s0 ...`` races 3 seeds per side, each run alone, and the table ends
-with each side's median time to 0.5 and 0.8 over its seeds (a seed that did not reach a threshold counts as
-its budget, and the median is then marked as a bound). SB3's N seeds run as N processes at once (what an
-SB3 user does with 5 seeds), each with one
-torch thread; asp_jax's N seeds are one process. Each run stops at ``--stop-at`` mean evaluation success
+N = 1 or 5. A run name ending ``@alt`` runs under ``--alt-python`` (another venv: e.g. jax 0.12 beside the
+pinned 0.10.2, issue 39), in the same invocation. A suffix ``-sK`` runs seed K alone (``asp-fast-1-s2``;
+N must be 1), so ``--runs asp-fast-1-s0 asp-fast-1-s1 asp-fast-1-s2 sb3-fast-1-s0 ...`` races 3 seeds per
+side, each run alone, and the table ends with each side's median time to 0.5 and 0.8 over its seeds (a seed
+that did not reach a threshold counts as its budget, and the median is then marked as a bound).
+SB3's N seeds run as N processes at once (what an SB3 user does with 5 seeds), each with one torch thread;
+asp_jax's N seeds are one process. Each run stops at ``--stop-at`` mean evaluation success
 (default 0.8; 0 = never), at its config's end, or at ``--budget`` seconds, whichever comes first; a run that
 hits its budget is marked ``"hit_budget": true``. Wall-clock counts from the process launch: imports,
 model construction and compilation included (asp_jax compiles with an empty compilation cache unless
@@ -113,9 +114,11 @@ def worker_asp(out: Path, recipe: str, seeds: int, budget: float, stop_at: float
         mean = float(np.mean(info["eval_success"]))
         return not ((stop_at > 0 and mean >= stop_at) or now >= budget)
 
-    s = train.run(cfg, out / "run", progress=False, plots=False, progress_fn=progress)
+    s = train.run(cfg, out / "run", progress_fn=progress)
+    import jax
+
     _finish(out, {"compile_seconds": s["compile_seconds"], "stopped_early": bool(s.get("stopped_early")),
-                  "config_episodes": cfg.train.episodes})
+                  "config_episodes": cfg.train.episodes, "jax": jax.__version__})
 
 
 def worker_sb3(out: Path, recipe: str, seed: int, budget: float, stop_at: float, t_launch: float) -> None:
@@ -127,7 +130,7 @@ def worker_sb3(out: Path, recipe: str, seed: int, budget: float, stop_at: float,
     from stable_baselines3.common.noise import NormalActionNoise
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    import asp_jax.gym as G
+    import asp_jax.apps.gym as G
 
     torch.set_num_threads(1)
     p = sb3_settings(recipe)
@@ -192,8 +195,10 @@ def time_to(points: list[dict], threshold: float) -> dict | None:
     return None
 
 
-def run_one(name: str, budget: float, stop_at: float, warm_cache: bool) -> dict:
-    lib, recipe, n, *suffix = name.split("-")
+def run_one(name: str, budget: float, stop_at: float, warm_cache: bool, alt_python: str | None = None) -> dict:
+    """One run in its own process(es); a name ending ``@alt`` runs under ``alt_python`` (another venv)."""
+    plain, _, alt = name.partition("@")
+    lib, recipe, n, *suffix = plain.split("-")
     seeds, seed0 = int(n), int(suffix[0][1:]) if suffix else 0
     out = Path(tempfile.mkdtemp(prefix=f"tts_{name}_"))
     load_before = os.getloadavg()
@@ -201,7 +206,8 @@ def run_one(name: str, budget: float, stop_at: float, warm_cache: bool) -> dict:
     env = dict(os.environ)
     if not warm_cache:
         env["JAX_COMPILATION_CACHE_DIR"] = ""  # real compilation, not cache hits
-    base = [sys.executable, str(Path(__file__).resolve()), "--worker", lib, "--recipe", recipe,
+    python = alt_python if alt else sys.executable
+    base = [python, str(Path(__file__).resolve()), "--worker", lib, "--recipe", recipe,
             "--budget", str(budget), "--stop-at", str(stop_at), "--t-launch", repr(t_launch)]
     if lib == "asp":
         dirs = [out]
@@ -232,7 +238,8 @@ def run_one(name: str, budget: float, stop_at: float, warm_cache: bool) -> dict:
     last = pts[-1] if pts else None
     reached_stop = bool(last and stop_at > 0 and last["eval_success"] >= stop_at)
     finished = lib == "asp" and info and not info[0].get("stopped_early")
-    res = {"name": name, "library": lib, "recipe": recipe, "seeds": seeds, "first_seed": seed0,
+    res = {"name": name, "library": lib, "recipe": recipe, "seeds": seeds, "first_seed": seed0, "python": python,
+           "alt": bool(alt),
            "budget_s": budget, "stop_at": stop_at,
            "process_wall_s": round(time.time() - t_launch, 2), "load_before": load_before,
            "load_after": os.getloadavg(), "evaluations": len(pts),
@@ -328,6 +335,7 @@ def main(argv=None) -> None:
     p.add_argument("--budget", type=float, default=1800.0, help="seconds per run from launch (default 1800)")
     p.add_argument("--stop-at", type=float, default=0.8, help="stop a run at this mean eval success (0: never)")
     p.add_argument("--warm-cache", action="store_true", help="asp_jax: use the compilation cache")
+    p.add_argument("--alt-python", help="the interpreter of runs named NAME@alt (another venv, e.g. another jax)")
     p.add_argument("--quick", action="store_true", help="smoke: sb3-thesis-1 and asp-fast-1, 120 s budget")
     p.add_argument("--json", type=Path)
     p.add_argument("--merge", nargs="+", type=Path, metavar="JSON",
@@ -351,7 +359,9 @@ def main(argv=None) -> None:
     if a.quick and not a.runs:
         runs = ["sb3-thesis-1", "asp-fast-1"]
     for name in runs:
-        parts = name.split("-")
+        if name.endswith("@alt") and not a.alt_python:
+            raise SystemExit(f"--runs {name!r}: an @alt run needs --alt-python PATH")
+        parts = name.removesuffix("@alt").split("-")
         seed_ok = len(parts) == 3 or (len(parts) == 4 and parts[2] == "1" and parts[3][:1] == "s"
                                       and parts[3][1:].isdigit())
         if not seed_ok or parts[0] not in ("sb3", "asp") or parts[1] not in CONFIGS or parts[2] not in ("1", "5"):
@@ -361,7 +371,7 @@ def main(argv=None) -> None:
     results = []
     print_header()
     for name in runs:
-        r = run_one(name, budget, a.stop_at, a.warm_cache)
+        r = run_one(name, budget, a.stop_at, a.warm_cache, a.alt_python)
         results.append(r)
         print_row(r)
         for e in r["errors"]:
@@ -383,8 +393,9 @@ def medians(results: list[dict]) -> list[dict]:
     import numpy as np
 
     out = []
-    for side in dict.fromkeys(f"{r['library']}-{r['recipe']}-{r['seeds']}" for r in results):
-        rs = [r for r in results if f"{r['library']}-{r['recipe']}-{r['seeds']}" == side]
+    key = lambda r: f"{r['library']}-{r['recipe']}-{r['seeds']}" + ("@alt" if r.get("alt") else "")
+    for side in dict.fromkeys(map(key, results)):
+        rs = [r for r in results if key(r) == side]
         if len(rs) < 2:
             continue
         to = {}

@@ -34,7 +34,7 @@ def pointmass_1d_time_learns() -> tuple[float, float]:
     untrained = jax.jit(jax.vmap(lambda s, sd: prog.evaluate(s, sd, jax.numpy.int32(0))))(state, seeds)
     before = float(np.mean(untrained["success"]))
     with tempfile.TemporaryDirectory() as d:
-        after = train.run(cfg, Path(d) / "pm1d", progress=False, plots=False)["final_eval_success_mean"]
+        after = train.run(cfg, Path(d) / "pm1d", progress_fn=None)["final_eval_success_mean"]
     return before, after
 
 

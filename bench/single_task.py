@@ -1,11 +1,15 @@
-"""Single-task learner validation (``curriculum.name: none``, Pendulum) with TD3/DDPG or PPO (thesis §5.3).
+"""Single-task learner validation (Pendulum, ``bench/pendulum.py``) with TD3/DDPG or PPO (thesis §5.3).
 
 Not part of the package: ``asp-jax train`` runs goal curricula only (one compiled program, one host
-loop, ``asp_jax.program`` / ``asp_jax.train``) and refuses ``curriculum: none``. This module is the
-learners' check against Stable-Baselines3 on Pendulum-v1 (``bench/validate_learners.py``), with SB3's
-loop semantics so both sides train alike.
+loop, ``asp_jax.program`` / ``asp_jax.train``) and refuses these configs. This module is the learners'
+check against Stable-Baselines3 on Pendulum-v1 (``bench/validate_learners.py``), with SB3's loop
+semantics so both sides train alike.
 
-API: ``train_single(cfg, seeds=None) -> summary dict`` (with per-evaluation ``rows``); ``build(cfg)``
+Config: a YAML of the package's sections ``env`` (``name: pendulum``), ``td3``, ``ppo`` and ``train``,
+plus this module's own section ``single_task: {agent: td3 | ppo, rollout_steps: N}`` (``Options``);
+``load(path)`` / ``from_dict(data)`` give a ``Task``.
+
+API: ``train_single(task, seeds=None) -> summary dict`` (with per-evaluation ``rows``); ``build(task)``
 returns the ``SingleProgram`` (``init(seed)``, ``chunk(carry, it0, n)``, ``evaluate``).
 
 All seeds run in one compiled program: ``vmap`` over seeds of a ``lax.scan`` over iterations; the host
@@ -18,7 +22,7 @@ L = the learner's ``max_steps`` (200 for Pendulum), a truncation: bootstrapped, 
   step``; must be a whole number) or, with ``episode``, ``train_freq x E x updates_ratio`` updates after
   the iteration. ``td3.learning_starts`` is rounded up to whole iterations: those iterations act
   uniformly at random and do not update (SB3 does the same per step).
-- PPO (like SB3's on-policy loop): an iteration is ``ppo.rollout_steps`` steps in each of the E envs
+- PPO (like SB3's on-policy loop): an iteration is ``single_task.rollout_steps`` steps in each of the E envs
   (auto-reset at the time limit, episodes continue across iterations), then one ``ppo.update``;
   a chunk is the number of iterations that covers ``eval_every`` episodes per seed (rounded up).
 
@@ -29,7 +33,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 import time
+from pathlib import Path
 from typing import Any
 
 import jax
@@ -37,10 +43,48 @@ import jax.numpy as jnp
 import numpy as np
 from flax import struct
 
-from asp_jax import _runtime, replay
+from asp_jax import _runtime, envs, replay
 from asp_jax import config as C
 from asp_jax.agents import ppo, td3
 from asp_jax.envs import make_from_config
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from pendulum import Pendulum  # noqa: E402  (bench/pendulum.py)
+
+envs.register("pendulum", Pendulum)
+
+
+@dataclasses.dataclass(frozen=True)
+class Options:
+    """``single_task``: the learner and PPO's rollout length (Table 5.1)."""
+
+    agent: str = C.option("td3", choices=("td3", "ppo"), doc="which learner")
+    rollout_steps: int = C.option(2048, lo=1, doc="PPO: steps per env between updates")
+
+
+@dataclasses.dataclass(frozen=True)
+class Task:
+    """A single-task run: the package's sections (``cfg``: env, td3, ppo, train) and ``single_task``."""
+
+    cfg: C.Config
+    options: Options
+
+    def replace(self, **overrides: Any) -> Task:
+        """Dotted overrides, ``single_task.*`` included."""
+        own = {k.split(".", 1)[1]: v for k, v in overrides.items() if k.startswith("single_task.")}
+        rest = {k: v for k, v in overrides.items() if not k.startswith("single_task.")}
+        return Task(self.cfg.replace(**rest) if rest else self.cfg,
+                    dataclasses.replace(self.options, **own) if own else self.options)
+
+
+def from_dict(data: dict, source: str = "<dict>") -> Task:
+    data = dict(data)
+    options = C.build(Options, data.pop("single_task", {}) or {}, "single_task.", source)
+    return Task(C.from_dict(data, source), options)
+
+
+def load(path: str | Path) -> Task:
+    return from_dict({"name": Path(path).stem, **C.read(path)}, str(path))
 
 
 @struct.dataclass
@@ -68,6 +112,7 @@ class SingleProgram:
     env: Any
     spec: Any
     agent: str
+    rollout_steps: int  # PPO
     episode_len: int
     num_envs: int
     iters_per_chunk: int
@@ -163,7 +208,7 @@ class SingleProgram:
             return carry, out
 
         (es, t, ret), tr = jax.lax.scan(
-            step, (c.env_state, c.ep_t, c.ep_ret), jax.random.split(k_steps, self.cfg.ppo.rollout_steps)
+            step, (c.env_state, c.ep_t, c.ep_ret), jax.random.split(k_steps, self.rollout_steps)
         )
         tr = jax.tree_util.tree_map(lambda x: jnp.swapaxes(x, 0, 1), tr)  # [E, T, ...]
         rollout = ppo.Rollout(
@@ -174,7 +219,7 @@ class SingleProgram:
         learner, m = ppo.update(spec, c.learner, rollout, k_upd)
         n_fin = jnp.sum(tr["done"], dtype=jnp.int32)
         c = c.replace(key=key, learner=learner, env_state=es, ep_t=t, ep_ret=ret,
-                      env_steps=c.env_steps + e * self.cfg.ppo.rollout_steps, episodes=c.episodes + n_fin)
+                      env_steps=c.env_steps + e * self.rollout_steps, episodes=c.episodes + n_fin)
         out = {"train_return_sum": jnp.sum(tr["finished_ret"]), "episodes_done": n_fin.astype(jnp.float32),
                "ppo_loss": m["pg_loss"], "ppo_value_loss": m["v_loss"], "ppo_entropy": m["entropy"],
                "ppo_approx_kl": m["approx_kl"], "ppo_clip_frac": m["clip_frac"]}
@@ -223,10 +268,11 @@ class SingleProgram:
         return jnp.mean(ret), jnp.std(ret)
 
 
-def build(cfg: C.Config) -> SingleProgram:
+def build(task: Task) -> SingleProgram:
+    cfg, opt = task.cfg, task.options
     env = make_from_config(cfg.env)
     t, e = cfg.train, cfg.train.num_envs
-    if t.agent == "td3":
+    if opt.agent == "td3":
         spec = td3.from_config(cfg.td3, env.obs_dim, env.action_dim)
         L = cfg.td3.max_steps
         iters_per_chunk = t.eval_every // e
@@ -248,17 +294,17 @@ def build(cfg: C.Config) -> SingleProgram:
         spec = ppo.from_config(cfg.ppo, env.obs_dim, env.action_dim)
         L = cfg.ppo.max_steps
         # episodes per seed per iteration: E x rollout_steps / L
-        iters_per_chunk = max(1, math.ceil(t.eval_every * L / (e * cfg.ppo.rollout_steps)))
+        iters_per_chunk = max(1, math.ceil(t.eval_every * L / (e * opt.rollout_steps)))
         num_chunks = math.ceil(t.episodes / t.eval_every)
-        total = e * cfg.ppo.rollout_steps
+        total = e * opt.rollout_steps
         if total % cfg.ppo.num_minibatches:
             raise C.ConfigError(
                 f"ppo.num_minibatches = {cfg.ppo.num_minibatches}: must divide train.num_envs x "
-                f"ppo.rollout_steps = {total}"
+                f"single_task.rollout_steps = {total}"
             )
         per_step = per_iter = warmup = capacity = 0
     return SingleProgram(
-        cfg=cfg, env=env, spec=spec, agent=t.agent, episode_len=L, num_envs=e,
+        cfg=cfg, env=env, spec=spec, agent=opt.agent, rollout_steps=opt.rollout_steps, episode_len=L, num_envs=e,
         iters_per_chunk=iters_per_chunk, num_chunks=num_chunks, warmup_iters=warmup,
         updates_per_step=per_step, updates_per_iter=per_iter, capacity=capacity,
     )
@@ -268,21 +314,20 @@ def build(cfg: C.Config) -> SingleProgram:
 # Host loop
 
 
-def check_memory(cfg: C.Config, seeds: int) -> SingleProgram:
-    """``cfg``'s program, after checking that its replay buffers fit in RAM (``replay.BufferTooLarge``)."""
-    prog = build(cfg)
+def check_memory(task: Task, seeds: int) -> SingleProgram:
+    """``task``'s program, after checking that its replay buffers fit in RAM (``replay.BufferTooLarge``)."""
+    prog = build(task)
     if prog.agent == "td3":
         replay.check_memory(prog.capacity, prog.transition_example(), seeds=seeds)
     return prog
 
 
-def train_single(cfg: C.Config, seeds: int | None = None) -> dict:
-    """Trains ``seeds`` (default ``cfg.train.seeds``) seeds of ``cfg`` in one program; returns the
+def train_single(task: Task, seeds: int | None = None) -> dict:
+    """Trains ``seeds`` (default ``train.seeds``) seeds of ``task`` in one program; returns the
     summary with the per-evaluation ``rows`` (one per seed and evaluation)."""
+    cfg = task.cfg
     seeds = int(seeds or cfg.train.seeds)
-    if cfg.curriculum.name != "none":
-        raise C.ConfigError(f"train_single: curriculum.name = {cfg.curriculum.name!r}: expected 'none'")
-    prog = check_memory(cfg, seeds)
+    prog = check_memory(task, seeds)
     seed_ids = jnp.arange(seeds, dtype=jnp.int32) + cfg.train.seed
 
     t0 = time.perf_counter()

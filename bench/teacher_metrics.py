@@ -40,7 +40,7 @@ def main(argv=None) -> None:
     for name in a.only or VARIANTS:
         with tempfile.TemporaryDirectory() as tmp:
             extra = {} if a.seeds is None else {"train.seeds": a.seeds}
-            train.run(tiny(**VARIANTS[name], **extra), Path(tmp) / name, progress=False, plots=False)
+            train.run(tiny(**VARIANTS[name], **extra), Path(tmp) / name, progress_fn=None)
             with open(Path(tmp) / name / "metrics.csv") as f:
                 rows = list(csv.DictReader(f))
         out["variants"][name] = [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]

@@ -31,9 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from single_task import train_single  # noqa: E402
-
-from asp_jax import config as C  # noqa: E402
+from single_task import Task, load, train_single  # noqa: E402
 
 QUICK = {
     "td3": {"train.episodes": 8, "td3.learning_starts": 800, "td3.hidden": 64, "train.eval_every": 4},
@@ -41,15 +39,15 @@ QUICK = {
 }
 
 
-def load_cfg(algo: str, quick: bool, seeds: int) -> C.Config:
-    cfg = C.load(ROOT / "bench" / "configs" / f"pendulum_{algo}.yaml")
+def load_cfg(algo: str, quick: bool, seeds: int) -> Task:
+    task = load(ROOT / "bench" / "configs" / f"pendulum_{algo}.yaml")
     over = {"train.seeds": seeds, **(QUICK[algo] if quick else {})}
-    return cfg.replace(**over)
+    return task.replace(**over)
 
 
-def run_ours(cfg: C.Config, seeds: int) -> dict:
+def run_ours(task: Task, seeds: int) -> dict:
     t0 = time.perf_counter()
-    s = train_single(cfg, seeds)
+    s = train_single(task, seeds)
     s["wall_s"] = time.perf_counter() - t0
     s.pop("rows")
     return s
@@ -65,7 +63,7 @@ def _sb3_env(seed: int | None = None):
 
 
 def run_sb3(
-    cfg: C.Config, algo: str, seeds: int, total_steps: int, eval_episodes: int, threads: int = 1
+    task: Task, algo: str, seeds: int, total_steps: int, eval_episodes: int, threads: int = 1
 ) -> dict:
     import torch
     from stable_baselines3 import PPO, TD3
@@ -76,6 +74,7 @@ def run_sb3(
     # One torch thread: faster than two for these small networks on a shared 2-core CPU (measured in
     # the --quick run: two threads made SB3 TD3 several times slower while other jobs were running).
     torch.set_num_threads(threads)
+    cfg = task.cfg
     returns, t0 = [], time.perf_counter()
     for i in range(seeds):
         seed = cfg.train.seed + i
@@ -93,10 +92,10 @@ def run_sb3(
                 seed=seed, device="cpu",
             )
         else:
-            p, e = cfg.ppo, cfg.train.num_envs
+            p, e, n = cfg.ppo, cfg.train.num_envs, task.options.rollout_steps
             model = PPO(
                 "MlpPolicy", make_vec_env(lambda: _sb3_env(), n_envs=e, seed=seed), learning_rate=p.lr,
-                n_steps=p.rollout_steps, batch_size=e * p.rollout_steps // p.num_minibatches,
+                n_steps=n, batch_size=e * n // p.num_minibatches,
                 n_epochs=p.epochs, gamma=p.gamma, gae_lambda=p.gae_lambda, clip_range=p.clip_eps,
                 normalize_advantage=p.normalize_advantages, ent_coef=p.ent_coef, vf_coef=p.vf_coef,
                 max_grad_norm=p.max_grad_norm, seed=seed, device="cpu",
@@ -129,13 +128,14 @@ def main(argv: list[str] | None = None) -> int:
     seeds = args.seeds or (2 if args.quick else 5)
     results = []
     for algo in args.algos.split(","):
-        cfg = load_cfg(algo, args.quick, seeds)
-        ours = run_ours(cfg, seeds)
+        task = load_cfg(algo, args.quick, seeds)
+        cfg = task.cfg
+        ours = run_ours(task, seeds)
         row = {"algo": algo, "ours": ours}
         print(f"[{algo}] ours: {ours['final_eval_return_mean']:.1f} +- {ours['final_eval_return_std']:.1f} "
               f"(compile {ours['compile_s']:.1f} s, run {ours['run_s']:.1f} s)", flush=True)
         if not args.skip_sb3:
-            sb3 = run_sb3(cfg, algo, seeds, ours["env_steps_per_seed"], cfg.train.eval_goals, args.torch_threads)
+            sb3 = run_sb3(task, algo, seeds, ours["env_steps_per_seed"], cfg.train.eval_goals, args.torch_threads)
             row["sb3"] = sb3
             print(f"[{algo}] sb3:  {np.mean(sb3['returns']):.1f} +- {np.std(sb3['returns']):.1f} "
                   f"({sb3['wall_s']:.1f} s)", flush=True)

@@ -1,4 +1,4 @@
-"""``asp_jax.brax_compat``'s shim (no playground needed): it exists only inside its block and replicates as
+"""``asp_jax.apps.brax_compat``'s shim (no playground needed): it exists only inside its block and replicates as
 jax's own removed function did."""
 
 import jax
@@ -6,7 +6,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from asp_jax import brax_compat
+from asp_jax.apps import brax_compat
 
 
 def test_shims_exist_only_inside_the_block_and_replicate_as_jax_did():

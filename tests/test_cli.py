@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from asp_jax import cli, policy
+from asp_jax.apps import cli, policy
 from tests._tiny import HANG_GUARD_S
 
 TINY = """
@@ -155,7 +155,7 @@ def test_policy_act_drives_the_gym_env_as_training_did(run_dir):
     import gymnasium
     import jax
 
-    import asp_jax.gym  # noqa: F401  (registers the envs)
+    import asp_jax.apps.gym  # noqa: F401  (registers the envs)
     from asp_jax import train
     from asp_jax.agents import td3
     from asp_jax.rollout import bob_episode
@@ -218,15 +218,17 @@ def test_an_out_directory_that_cannot_be_made_is_one_line(tmp_path, capsys):
 
 
 def test_single_task_configs_are_refused_in_one_line(tmp_path, capsys):
-    """Pendulum (curriculum none) is learner validation in bench/: ``train`` refuses it before making a run
-    directory, and a single-task run directory of an older version is refused by every reader."""
+    """Pendulum is learner validation in bench/: ``train`` refuses its config before making a run directory,
+    and a single-task run directory of an older version (curriculum none, train.agent) is refused by every
+    reader."""
     out = tmp_path / "run"
     code = cli.main(["train", "bench/configs/pendulum_td3.yaml", "--out", str(out), "--no-progress"])
     assert "bench/validate_learners.py" in _one_line_error(code, capsys)
     assert not out.exists()
     old = tmp_path / "old"
     old.mkdir()
-    shutil.copy("bench/configs/pendulum_td3.yaml", old / "config.yaml")
+    (old / "config.yaml").write_text("env: {name: pendulum}\ncurriculum: {name: none}\ntrain: {agent: td3, "
+                                     "episodes: 10, num_envs: 1, eval_every: 10}\nppo: {rollout_steps: 2048}\n")
     (old / "metrics.csv").write_text("seed,episode,env_steps,wall_time,eval_return\n0,10,2000,1.0,-900\n")
     for name, command in COMMANDS.items():
         err = _one_line_error(cli.main(command(old)), capsys)
@@ -276,7 +278,7 @@ def test_ctrl_c_exits_at_once_while_a_compiled_computation_still_runs():
     exit would wait forever and only the hang guard would end the test."""
     code = (
         "import jax, jax.numpy as jnp\n"
-        "from asp_jax import cli\n"
+        "from asp_jax.apps import cli\n"
         "forever = jax.jit(lambda x: jax.lax.while_loop(lambda v: v[0] > -1.0, lambda v: v + 1.0, x))\n"
         "pending = forever(jnp.zeros(4096))  # dispatched asynchronously (a scalar one would run inline)\n"
         "cli.main = lambda: (print('asp-jax: interrupted', flush=True), 130)[1]\n"

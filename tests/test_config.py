@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from asp_jax import config as C
+from tests._bench import load as load_bench
 from tests._tiny import HANG_GUARD_S
 
 REPO = Path(__file__).resolve().parents[1]
@@ -51,9 +52,12 @@ def test_overrides(tmp_path):
         ("ppo: {lr: fast}\n", [], r"ppo\.lr = 'fast': expected a number"),
         ("", ["td3.gamma"], r"expected KEY=VALUE"),
         ("", ["train.num_envs=7"], r"train\.eval_every = 100: must be a multiple of train\.num_envs"),
-        ("env: {name: pendulum}\n", [], r"pendulum is not goal-conditioned"),
+        ("curriculum: {name: none}\n", [], r"single-task learner validation .* bench/validate_learners\.py"),
+        ("train: {agent: td3}\n", [], r"train\.agent is now single_task\.agent of bench/single_task\.py"),
+        ("ppo: {rollout_steps: 64}\n", [], r"ppo\.rollout_steps is now single_task\.rollout_steps"),
         ("td3: [1, 2]\n", [], r"td3 must be a mapping"),
-        ("curriculum: {name: asp, hindsight: true, her: {k: 0}}\n", [], r"hindsight = true needs .* her\.k 0"),
+        ("curriculum: {name: asp, hindsight: true, her: {k: 0}}\n", [],
+         r"hindsight = true needs curriculum\.her\.k >= 1 \(got 0\)"),
         ("curriculum: {name: vds}\ntd3: {algo: ddpg}\n", [], r"vds' scores goals .* td3\.algo = 'ddpg' has one"),
         ("curriculum: {name: vds, vds: {candidates: 0}}\n", [], r"curriculum\.vds\.candidates = 0: must be >= 1"),
         ("curriculum: {name: mega, mega: {bandwidth: 0}}\n", [], r"curriculum\.mega\.bandwidth = 0\.0: must be > 0"),
@@ -110,10 +114,19 @@ def test_unreadable_and_invalid_yaml(tmp_path):
 
 
 def test_every_shipped_config_is_valid():
+    """configs/ and bench/configs/ load; the single-task ones through bench/single_task.py, and asp-jax
+    refuses them in one line."""
     files = sorted((REPO / "configs").glob("*.yaml")) + sorted((REPO / "bench" / "configs").glob("*.yaml"))
     assert len(files) > 20, "configs/ has no experiments"
+    single = [f for f in files if "single_task" in C.read(f)]
+    assert len(single) == 2
     for f in files:
-        C.load(f)
+        if f in single:
+            with pytest.raises(C.ConfigError, match="bench/validate_learners.py"):
+                C.load(f)
+            assert load_bench("single_task").load(f).options.agent in ("td3", "ppo")
+        else:
+            C.load(f)
 
 
 def test_every_committed_run_config_migrates_with_its_values():
@@ -154,7 +167,7 @@ def test_config_migrate_rewrites_an_old_file_keeping_its_comments(tmp_path):
                         "name: old\nenv: {name: pointmass, dim: 2}\n"
                         "curriculum: {name: asp, dynamic_window: true,\n             window_per: seed}\n"
                         "train: {episodes: 100}  # short\n")
-    cli = [sys.executable, "-m", "asp_jax.cli", "config", str(p), "--migrate"]
+    cli = [sys.executable, "-m", "asp_jax.apps.cli", "config", str(p), "--migrate"]
     r = subprocess.run(cli, capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert r.returncode == 0, r.stderr
     assert "curriculum.dynamic_window -> curriculum.asp.dynamic_window" in r.stdout
@@ -225,8 +238,8 @@ def test_svpg_configs_differ_from_their_baselines_only_in_the_alices():
 def test_cli_bad_config_exits_with_one_line(tmp_path):
     p = write(tmp_path, "td3: {actor_lr: -1}\n")
     r = subprocess.run(
-        [sys.executable, "-m", "asp_jax.cli", "config", str(p)], capture_output=True, text=True, timeout=HANG_GUARD_S
-    )
+        [sys.executable, "-m", "asp_jax.apps.cli", "config", str(p)], capture_output=True, text=True,
+        timeout=HANG_GUARD_S)
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "td3.actor_lr = -1.0: must be > 0" in lines[0] and "Traceback" not in r.stderr

@@ -1,4 +1,4 @@
-"""The Gymnasium GoalEnvs (asp_jax.gym): API checks, agreement with the JAX envs, reset options, bad input.
+"""The Gymnasium GoalEnvs (asp_jax.apps.gym): API checks, agreement with the JAX envs, reset options, bad input.
 
 MJX vs MuJoCo C (same models/ur3e.xml, same initial state and actions, 50 decisions of random actions):
 the trajectories agree to float32 precision. Measured max |diff| over 3 x 100 decisions (MJX env, both
@@ -24,7 +24,7 @@ import mujoco
 import numpy as np
 import pytest
 
-import asp_jax.gym as G
+import asp_jax.apps.gym as G
 from asp_jax.envs.ur3e import task
 
 T = 50
@@ -292,8 +292,8 @@ def test_policy_act_drives_the_gym_arm_as_the_mjx_env():
     actor, within the MJX-vs-C tolerances above. With ``act`` in radians (before) the gym arm moved 0.052x
     as far."""
     from asp_jax import config as C
-    from asp_jax import policy
     from asp_jax.agents import td3
+    from asp_jax.apps import policy
     from asp_jax.envs.ur3e import UR3e
 
     cfg = C.from_dict({"env": {"name": "ur3e"}, "td3": {"hidden": 32}})

@@ -13,8 +13,8 @@ import pytest
 
 import asp_jax  # noqa: F401  (XLA flags before jax initialises)
 from asp_jax import config as C
-from asp_jax import eval_cmd
-from asp_jax import gym as G
+from asp_jax.apps import eval_cmd
+from asp_jax.apps import gym as G
 from asp_jax.envs.ur3e import UR3e, load_mj_model, task
 from asp_jax.evaluate import fixed_goals
 from tests._ik import ik_distance, ik_solve

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from asp_jax import config as C
-from asp_jax import gym as G
 from asp_jax import train
+from asp_jax.apps import gym as G
 from asp_jax.envs import maze_task as T
 from asp_jax.envs.maze import PointMaze
 from tests._tiny import TINY
@@ -86,7 +86,7 @@ def test_her_focus_on_the_maze_writes_success_per_subspace(tmp_path):
     cfg = C.from_dict(C.apply_overrides(TINY, {"env.name": "maze", "env.init": "random", "curriculum.name": "her_focus",
                                                "curriculum.her_focus.candidates": 4, "train.eval_goals": 10}),
                       source="<maze>")
-    train.run(cfg, tmp_path / "maze", progress=False, plots=False)
+    train.run(cfg, tmp_path / "maze", progress_fn=None)
     with open(tmp_path / "maze" / "metrics.csv") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 4
@@ -95,7 +95,7 @@ def test_her_focus_on_the_maze_writes_success_per_subspace(tmp_path):
         assert 0.0 <= hard <= 1.0 and 0.0 <= easy <= 1.0
         assert total == pytest.approx((2 * hard + 8 * easy) / 10, abs=1e-6)
         assert 0.0 < float(r["focus_failure"]) <= 1.0
-    from asp_jax import plots  # plot --table --metric eval_success_hard: the column is known to readers
+    from asp_jax.apps import plots  # plot --table --metric eval_success_hard: the column is known to readers
     (row,) = plots.summary_table([tmp_path / "maze"], column="eval_success_hard")
     last = [float(r["eval_success_hard"]) for r in rows[2:]]
     assert row["eval_success_hard_mean"] == pytest.approx(np.mean(last))

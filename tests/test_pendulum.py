@@ -1,4 +1,5 @@
-"""Our JAX Pendulum against Gymnasium's Pendulum-v1 on the same states and actions."""
+"""Our JAX Pendulum (bench/pendulum.py, the learners' single-task check) against Gymnasium's Pendulum-v1 on
+the same states and actions, and bench/single_task.py's smoke run."""
 
 import gymnasium as gym
 import jax
@@ -7,7 +8,10 @@ import numpy as np
 import pytest
 
 from asp_jax import envs
-from asp_jax.envs.pendulum import MAX_TORQUE, Pendulum
+from tests._bench import load
+
+single_task = load("single_task")  # registers env "pendulum"
+from pendulum import MAX_TORQUE, Pendulum  # noqa: E402  (bench/pendulum.py, on sys.path since single_task)
 
 
 def _gym():
@@ -76,16 +80,13 @@ def test_nan_action_ends_episode():
 @pytest.mark.parametrize("agent", ["td3", "ppo"])
 def test_single_task_learner_validation_smoke(agent):
     """bench/single_task.py (the learners' Pendulum check against SB3) trains and reports per-seed rows."""
-    from asp_jax import config as C
-    from tests._bench import load
-
-    cfg = C.from_dict({
-        "env": {"name": "pendulum"}, "curriculum": {"name": "none"},
+    task = single_task.from_dict({
+        "env": {"name": "pendulum"}, "single_task": {"agent": agent, "rollout_steps": 16},
         "td3": {"batch_size": 16, "hidden": 16, "max_steps": 20, "learning_starts": 40},
-        "ppo": {"hidden": 16, "max_steps": 20, "rollout_steps": 16, "num_minibatches": 2, "epochs": 1},
-        "train": {"agent": agent, "episodes": 4, "num_envs": 2, "seeds": 2, "eval_every": 2, "eval_goals": 2},
+        "ppo": {"hidden": 16, "max_steps": 20, "num_minibatches": 2, "epochs": 1},
+        "train": {"episodes": 4, "num_envs": 2, "seeds": 2, "eval_every": 2, "eval_goals": 2},
     })
-    s = load("single_task").train_single(cfg)
+    s = single_task.train_single(task)
     rows = s["rows"]
     assert [r["seed"] for r in rows] == [0, 1, 0, 1]
     assert {"episode", "env_steps", "eval_return", "train_return"} <= set(rows[0])

@@ -1,6 +1,6 @@
 """The goal envs through MuJoCo Playground's MjxEnv interface (optional dependency ``playground``): the
 adapter steps exactly as the env it wraps, Playground's own training wrapper runs it, and Brax's PPO and
-SAC train on it under ``asp_jax.brax_compat``'s shims."""
+SAC train on it under ``asp_jax.apps.brax_compat``'s shims."""
 
 import jax
 import jax.numpy as jnp
@@ -11,10 +11,12 @@ pytest.importorskip("mujoco_playground")
 
 from mujoco_playground import MjxEnv, wrapper  # noqa: E402
 
-from asp_jax import brax_compat  # noqa: E402
-from asp_jax.envs.playground import PlaygroundAdapter  # noqa: E402
+from asp_jax.apps import brax_compat  # noqa: E402
+from asp_jax.apps.playground import (
+    PlaygroundAdapter,  # noqa: E402
+    UR3ePlayground,  # noqa: E402
+)
 from asp_jax.envs.pointmass import PointMass  # noqa: E402
-from asp_jax.envs.ur3e.playground import UR3ePlayground  # noqa: E402
 
 
 def test_adapter_steps_as_the_env_it_wraps():

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from asp_jax import plots, rundir, stats
+from asp_jax import rundir
+from asp_jax.apps import plots, stats
 from tests._rundir import write_run_dir
 from tests._tiny import HANG_GUARD_S
 
@@ -136,11 +137,11 @@ def test_table_at_equal_episodes_compares_runs_of_unequal_length(tmp_path):
     lo, hi = stats.bootstrap_ci(at300)
     assert cells[2].startswith(f"{np.mean(at300):.2f} ± {np.std(at300):.2f}, CI [{lo:.2f}, {hi:.2f}] (")
     assert [c.strip() for c in table[5].split("|")[1:-1]][3] == "–"
-    out = subprocess.run([sys.executable, "-m", "asp_jax.cli", "plot", str(long), str(short), "--table",
+    out = subprocess.run([sys.executable, "-m", "asp_jax.apps.cli", "plot", str(long), str(short), "--table",
                           "--at", "300,600"], capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip().splitlines() == table
-    bad = subprocess.run([sys.executable, "-m", "asp_jax.cli", "plot", str(long), "--table", "--at", "x"],
+    bad = subprocess.run([sys.executable, "-m", "asp_jax.apps.cli", "plot", str(long), "--table", "--at", "x"],
                          capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert bad.returncode == 2 and "expected episode counts like 4000,10000" in bad.stderr
     assert "Traceback" not in bad.stderr
@@ -149,7 +150,7 @@ def test_table_at_equal_episodes_compares_runs_of_unequal_length(tmp_path):
 def test_table_of_another_metrics_column(tmp_path, capsys):
     """``--table --metric goal_coverage``: the same table over that column (NaN rows, here the random-goal
     run's, are "–"); an unknown column, or --metric / --at without --table, is one line."""
-    from asp_jax import cli
+    from asp_jax.apps import cli
 
     asp = write_run_dir(tmp_path / "asp", name="asp", seeds=3, episodes=600, write_curriculum=False)
     rnd = write_run_dir(tmp_path / "rnd", name="rnd", curriculum="random", seeds=2, episodes=600,

@@ -102,7 +102,7 @@ def test_an_environment_and_a_teacher_from_outside_the_package_train_together(tm
                                                "curriculum.name": "repeat_failures",
                                                "curriculum.repeat_failures.share": 1.0}), source="<plugins>")
     assert cfg.curriculum.repeat_failures == RepeatOptions(share=1.0)
-    train.run(cfg, tmp_path / "toy", progress=False, plots=False)
+    train.run(cfg, tmp_path / "toy", progress_fn=None)
     with open(tmp_path / "toy" / "metrics.csv") as f:
         rows = list(csv.DictReader(f))
     assert [(r["seed"], r["episode"]) for r in rows] == [("0", "8"), ("1", "8"), ("0", "16"), ("1", "16")]

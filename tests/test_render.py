@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from asp_jax import render
+from asp_jax.apps import render
 
 ARM = """
 <mujoco model="tiny_arm">

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from asp_jax import cli, plots, report
+from asp_jax.apps import cli, plots, report
 from asp_jax.errors import UserError
 from tests._rundir import write_run_dir
 
@@ -173,7 +173,7 @@ def test_a_table_can_name_its_column_test_one_sided_and_show_only_its_comparison
     assert "| experiment |" not in below and "one-sided (H1: a below b" in below
     fast, slow = (report.values(replace(report.load(reg).experiments[k], column="train_success"), tmp_path)
                   for k in ("b", "a"))
-    from asp_jax import stats
+    from asp_jax.apps import stats
     p_up, p_down = stats.permutation_p(fast, slow, "greater"), stats.permutation_p(fast, slow, "less")
     assert f"| {p_up:.3f} |" in hard and f"| {p_down:.3f} |" in below and p_up + p_down >= 1.0
 

@@ -38,7 +38,7 @@ def _config(tmp_path: Path, **overrides) -> Path:
 
 
 def _train(args: list[str], env: dict) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "asp_jax.cli", "train", *args, "--no-progress", "--no-plots"],
+    return subprocess.Popen([sys.executable, "-m", "asp_jax.apps.cli", "train", *args, "--no-progress", "--no-plots"],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -128,7 +128,7 @@ def test_two_processes_train_one_program(one_and_two, tmp_path):
     steps = sorted(int(p.name) for p in (multi / "checkpoints").iterdir() if p.name.isdigit())
     assert steps == [2, 3]  # the last two (orbax keeps 2)
     # the checkpoint written by two processes loads in this (one-device) process
-    from asp_jax import policy
+    from asp_jax.apps import policy
 
     for seed in (0, 1):
         pol = policy.load(multi, seed=seed)

@@ -1,9 +1,9 @@
-"""asp_jax.stats against hand computations, and ``plot --table --compare``'s verdicts."""
+"""asp_jax.apps.stats against hand computations, and ``plot --table --compare``'s verdicts."""
 
 import numpy as np
 import pytest
 
-from asp_jax import plots, stats
+from asp_jax.apps import plots, stats
 from tests._rundir import write_run_dir
 
 

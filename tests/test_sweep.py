@@ -8,8 +8,9 @@ import pytest
 import yaml
 
 from asp_jax import config as C
-from asp_jax import rundir, sweep, train
-from asp_jax.cli import main
+from asp_jax import rundir, train
+from asp_jax.apps import sweep
+from asp_jax.apps.cli import main
 from asp_jax.errors import UserError
 from tests._tiny import TINY_ASP
 
@@ -61,7 +62,7 @@ def test_sweep_trials_equal_single_runs_and_best_config(tmp_path, capsys):
         values = {k: float(t[k]) for k in ("td3.actor_lr", "td3.expl_noise", "ppo.ent_coef")}
         values["td3.train_freq"] = int(t["td3.train_freq"])
         single = base.replace(**values, **{"train.seeds": 1, "train.seed": int(t["seed"])})
-        train.run(single, tmp_path / f"single{t['trial']}", progress=False, plots=False)
+        train.run(single, tmp_path / f"single{t['trial']}", progress_fn=None)
         mine = rundir.read_rows(tmp_path / f"single{t['trial']}")
         theirs = [r for r in group_rows if r["seed"] == int(t["seed"])]
         assert [r["env_steps"] for r in mine] == [r["env_steps"] for r in theirs]
@@ -74,7 +75,7 @@ def test_sweep_trials_equal_single_runs_and_best_config(tmp_path, capsys):
     assert best_cfg.train.seed == int(best["seed"]) and best_cfg.train.seeds == 5
     assert best_cfg.td3.actor_lr == pytest.approx(float(best["td3.actor_lr"]))
     with pytest.raises(train.RunError, match="cannot be resumed"):
-        train.resume(out / "group_0", progress=False)
+        train.resume(out / "group_0", None)
 
 
 def test_sweep_rejects_bad_input(tmp_path, capsys):
@@ -113,7 +114,7 @@ def test_time_objective_grid_of_a_space_file(tmp_path):
         assert s["best"]["time_to_target_s"] == min(r["time_to_target_s"] for r in reached)
     # trial 2 of the grid equals a plain 2-seed run of its config
     plain = base.replace(**{"td3.batch_size": 16, "td3.actor_lr": 0.001, "train.seeds": 2})
-    train.run(plain, tmp_path / "plain", progress=False, plots=False)
+    train.run(plain, tmp_path / "plain", progress_fn=None)
     a = _strip(rundir.read_rows(tmp_path / "plain"))
     b = _strip(rundir.read_rows(tmp_path / "sw" / "group_2"))
     np.testing.assert_equal(a, b)  # NaN columns (no Alice) compare equal here

@@ -95,7 +95,7 @@ def assert_like_reference(name: str, rows: list[dict]) -> None:
 @pytest.mark.parametrize("name", list(VARIANTS))
 def test_every_curriculum_variant_runs(tmp_path, name):
     cfg = tiny(**VARIANTS[name])
-    summary = train.run(cfg, tmp_path / name, progress=False, plots=False)
+    summary = train.run(cfg, tmp_path / name, progress_fn=None)
     rows = read_metrics(tmp_path / name)
     assert_like_reference(name, rows)
     assert [(r["seed"], r["episode"]) for r in rows] == [("0", "8"), ("1", "8"), ("0", "16"), ("1", "16")]
@@ -322,7 +322,7 @@ def test_no_recompile_between_chunks(tmp_path, monkeypatch):
     jax.monitoring.register_event_duration_secs_listener(on_event)
     try:
         cfg = tiny(**{"curriculum.name": "random", "train.episodes": 32, "train.checkpoint_every": 0})
-        train.run(cfg, tmp_path / "r", progress=False, plots=False,
+        train.run(cfg, tmp_path / "r",
                   progress_fn=lambda info: at_chunk.__setitem__(info["chunk"], len(compiles)))
         before = len(compiles)
         jax.jit(lambda x: x * 1.2345 - 0.5)(jnp.arange(7.0)).block_until_ready()  # the listener sees compiles
@@ -340,7 +340,7 @@ def _strip_wall(rows):
 
 def test_resume_continues_exactly_and_refuses_changed_config(tmp_path):
     cfg = tiny(**VARIANTS["asp_sparse_window_hindsight"], **{"train.episodes": 24})
-    train.run(cfg, tmp_path / "full", progress=False, plots=False)
+    train.run(cfg, tmp_path / "full", progress_fn=None)
 
     # Stop after the first chunk through the host loop's progress callback, then resume.
     seen = []
@@ -349,11 +349,11 @@ def test_resume_continues_exactly_and_refuses_changed_config(tmp_path):
         seen.append(info)
         return False
 
-    s = train.run(cfg, tmp_path / "cut", progress=False, plots=False, progress_fn=stop_after_one)
+    s = train.run(cfg, tmp_path / "cut", progress_fn=stop_after_one)
     assert s["stopped_early"] and s["episodes"] == 8 and len(seen) == 1
     assert seen[0]["episodes"] == 8 and seen[0]["eval_success"].shape == (2,) and len(seen[0]["rows"]) == 2
     assert len(read_metrics(tmp_path / "cut")) == 2
-    train.resume(tmp_path / "cut", progress=False, plots=False)
+    train.resume(tmp_path / "cut", progress_fn=None)
     assert _strip_wall(read_metrics(tmp_path / "cut")) == _strip_wall(read_metrics(tmp_path / "full"))
     for f in sorted((tmp_path / "full" / "curriculum").glob("*.npz")):
         a, b = np.load(f), np.load(tmp_path / "cut" / "curriculum" / f.name)
@@ -363,27 +363,27 @@ def test_resume_continues_exactly_and_refuses_changed_config(tmp_path):
     # A finished 8-episode run extended to 24 episodes equals the 24-episode run; it cannot be cut below
     # what its checkpoint holds, and --episodes changes nothing else.
     short = tiny(**VARIANTS["asp_sparse_window_hindsight"], **{"train.episodes": 8})
-    train.run(short, tmp_path / "ext", progress=False, plots=False)
-    train.resume(tmp_path / "ext", progress=False, plots=False, episodes=24)
+    train.run(short, tmp_path / "ext", progress_fn=None)
+    train.resume(tmp_path / "ext", progress_fn=None, episodes=24)
     assert _strip_wall(read_metrics(tmp_path / "ext")) == _strip_wall(read_metrics(tmp_path / "full"))
     assert C.load(tmp_path / "ext" / "config.yaml") == cfg
     with pytest.raises(train.RunError, match="fewer than the 24 episodes"):
-        train.resume(tmp_path / "ext", progress=False, plots=False, episodes=16)
+        train.resume(tmp_path / "ext", progress_fn=None, episodes=16)
 
     # A run directory whose config was edited after the checkpoint is refused.
     cfg_file = tmp_path / "full" / "config.yaml"
     cfg_file.write_text(cfg_file.read_text().replace("actor_lr: 0.0001", "actor_lr: 0.0002"))
     with pytest.raises(train.RunError, match="different config .*td3.actor_lr"):
-        train.resume(tmp_path / "full", progress=False, plots=False)
+        train.resume(tmp_path / "full", progress_fn=None)
     with pytest.raises(train.RunError, match="different config .*td3.actor_lr"):
-        train.resume(tmp_path / "full", progress=False, plots=False, episodes=32)
+        train.resume(tmp_path / "full", progress_fn=None, episodes=32)
 
 
 def test_existing_run_dir_is_not_overwritten(tmp_path):
     cfg = tiny(**{"curriculum.name": "random", "train.episodes": 8})
-    train.run(cfg, tmp_path / "r", progress=False, plots=False)
+    train.run(cfg, tmp_path / "r", progress_fn=None)
     with pytest.raises(train.RunError, match="already holds a run"):
-        train.run(cfg, tmp_path / "r", progress=False, plots=False)
+        train.run(cfg, tmp_path / "r", progress_fn=None)
     # a checkpoint whose meta has no state layout is one of an asp_jax before issue 38 (ASP's state in the
     # program's fields): resuming it is refused in one line, not an orbax traceback
     from asp_jax import checkpoint
@@ -391,18 +391,19 @@ def test_existing_run_dir_is_not_overwritten(tmp_path):
     _, state, chunk = train.restore(tmp_path / "r")
     checkpoint.save(tmp_path / "r", chunk + 1, state, {"chunk": chunk, "config": C.to_dict(cfg), "wall_time": 1.0})
     with pytest.raises(train.RunError, match=r"checkpoint 2 holds the training state in layout 1 .* layout 2"):
-        train.resume(tmp_path / "r", progress=False, plots=False, episodes=16)
+        train.resume(tmp_path / "r", progress_fn=None, episodes=16)
 
 
 def test_seed_ids_train_a_subset_equal_to_the_seeds_trained_together_and_plots_combine_them(tmp_path):
     """Issue 18: a 3-seed config split into --seed-ids 0,2 and 1 gives each seed's metrics as the 3-seed run
     (to float tolerance: other programs), and plots read the two directories as one 3-seed run."""
-    from asp_jax import plots, rundir
+    from asp_jax import rundir
+    from asp_jax.apps import plots
 
     cfg = tiny(**VARIANTS["her"], **{"train.seeds": 3, "train.seed": 7})
-    train.run(cfg, tmp_path / "all", progress=False, plots=False)
+    train.run(cfg, tmp_path / "all", progress_fn=None)
     for name, ids in (("a", [0, 2]), ("b", [1])):
-        s = train.run(cfg.replace(**{"train.seed_ids": ids}), tmp_path / name, progress=False, plots=False)
+        s = train.run(cfg.replace(**{"train.seed_ids": ids}), tmp_path / name, progress_fn=None)
         assert s["seeds"] == len(ids)
         assert rundir.read_config(tmp_path / name).train.seed_ids == tuple(ids)
     full = rundir.read_rows(tmp_path / "all")
@@ -421,7 +422,7 @@ def test_seed_ids_train_a_subset_equal_to_the_seeds_trained_together_and_plots_c
     with pytest.raises(ValueError, match="repeat seeds"):
         plots.load_runs([tmp_path / "a", tmp_path / "a"])
     # asp-jax eval DIR_A DIR_B: one table over the three seeds, each part as evaluated alone
-    from asp_jax import eval_cmd
+    from asp_jax.apps import eval_cmd
     from asp_jax.errors import UserError
 
     both = eval_cmd.evaluate_runs([tmp_path / "a", tmp_path / "b"], goals=2)
@@ -442,7 +443,7 @@ def test_seed_ids_train_a_subset_equal_to_the_seeds_trained_together_and_plots_c
 
 def test_compilation_is_announced_before_the_first_chunk(tmp_path, capsys):
     """Without a terminal the progress output says that it compiles, then how long it took, then the bar."""
-    train.run(tiny(**{"curriculum.name": "random"}), tmp_path / "r", progress=True, plots=False)
+    train.run(tiny(**{"curriculum.name": "random"}), tmp_path / "r")
     out = capsys.readouterr().out.splitlines()
     assert out[0] == train.COMPILING + " ..."
     assert out[1].startswith("compiled in ") and out[1].endswith(" s") and float(out[1].split()[2]) > 0

@@ -9,7 +9,7 @@ the ``jax`` module as it found it on exit; nothing is patched at import. Nothing
 needs a shim (``device_put_sharded``, removed with it, is not called by brax 0.14.2 or playground 0.2.0).
 
 :func:`train_ppo` / :func:`train_sac` run Brax's trainer inside the shims on a Playground env (e.g.
-``asp_jax.envs.playground.PlaygroundAdapter``) with Playground's ``wrap_for_brax_training``, by default
+``asp_jax.apps.playground.PlaygroundAdapter``) with Playground's ``wrap_for_brax_training``, by default
 with ``full_reset=True``: its cached auto-reset would restart every env slot from its first state, so a
 goal-conditioned task would train on ``num_envs`` fixed goals. brax and mujoco_playground are imported
 only when those are called.

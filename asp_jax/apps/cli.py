@@ -121,31 +121,53 @@ def cmd_train(args) -> int:
 
     seeds = rundir.num_seeds(cfg) if cfg is not None else _saved_seeds(args.resume)
     _start_devices(args, seeds)
-    from asp_jax import tensorboard, train
+    from asp_jax import train
+    from asp_jax.apps import tensorboard
 
     per_process = None if args.devices is None else args.devices
     if args.num_processes is not None and per_process is not None:
         per_process *= args.num_processes  # --devices counts this process's devices
     out = args.resume if cfg is None else Path(args.out or train.default_run_dir(cfg))
     board = tensorboard.TensorBoard(out) if args.tensorboard else None
+    progress_fn = train.chain(None if args.no_progress else train.BAR, board)
     try:
         if cfg is None:
-            summary = train.resume(args.resume, progress=not args.no_progress, plots=not args.no_plots,
-                                   devices=per_process, split_episodes=args.split_episodes, episodes=args.episodes,
-                                   progress_fn=board)
+            summary = train.resume(args.resume, progress_fn, devices=per_process, split_episodes=args.split_episodes,
+                                   episodes=args.episodes)
         else:
-            summary = train.run(cfg, out_dir=out, progress=not args.no_progress, plots=not args.no_plots,
-                                devices=per_process, split_episodes=args.split_episodes, progress_fn=board)
+            summary = train.run(cfg, out, progress_fn, devices=per_process, split_episodes=args.split_episodes)
     finally:
         if board is not None:
             board.close()
     if train.is_main_process():
-        train.print_summary(summary)
+        if not args.no_plots:
+            summary["plots"] = _plots(out)
+        _print_summary(summary)
     return 0
 
 
+def _plots(run_dir: Path) -> list[str]:
+    from asp_jax.apps import plots
+
+    return [str(p) for p in plots.plot_runs([run_dir], run_dir / "plots")]
+
+
+def _print_summary(summary: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=f"asp-jax: {summary.get('name', '')}", show_header=False)
+    for k, v in summary.items():
+        if k != "plots":
+            t.add_row(k, f"{v:.3f}" if isinstance(v, float) else str(v))
+    console = Console()
+    console.print(t)
+    for p in summary.get("plots", []):
+        console.print(f"plot: {p}")
+
+
 def cmd_sweep(args) -> int:
-    from asp_jax import sweep
+    from asp_jax.apps import sweep
 
     if args.trials < 1:
         raise UserError(f"--trials {args.trials}: must be >= 1")
@@ -188,14 +210,14 @@ def cmd_envs(args) -> int:
 
 
 def cmd_eval(args) -> int:
-    from asp_jax import eval_cmd
+    from asp_jax.apps import eval_cmd
 
     eval_cmd.main(args.run_dirs, episodes=args.goals, out_json=args.json)
     return 0
 
 
 def cmd_plot(args) -> int:
-    from asp_jax import plots
+    from asp_jax.apps import plots
 
     for d in args.run_dirs:
         if not (d / "metrics.csv").is_file():
@@ -216,14 +238,14 @@ def cmd_plot(args) -> int:
 
 
 def cmd_render(args) -> int:
-    from asp_jax import rollout_video
+    from asp_jax.apps import rollout_video
 
     print(rollout_video.render_run(args.run_dir, args.out, episodes=args.episodes, seed=args.seed))
     return 0
 
 
 def cmd_report(args) -> int:
-    from asp_jax import report
+    from asp_jax.apps import report
 
     issues = report.run(args.registry, args.results, check=args.check)
     for line in issues:

@@ -23,7 +23,7 @@ become 0 (NaN) or the nearest bound (inf), the step gets reward 0 and ends the e
 ``info["nan"] = True``; physics that turns non-finite is rolled back to the last finite state and also
 ends the episode. ``info["is_success"]`` is never True on such a step.
 
-Registered ids (``import asp_jax.gym``): ``asp_jax/UR3eReach-v0`` (sparse), ``asp_jax/UR3eReachDense-v0``,
+Registered ids (``import asp_jax.apps.gym``): ``asp_jax/UR3eReach-v0`` (sparse), ``asp_jax/UR3eReachDense-v0``,
 ``asp_jax/UR3eReachRandomInit-v0`` (sparse, random initial joint angles), ``asp_jax/UR3eNearBase-v0``
 (sparse, uniform goals, the near-base task of issue 40 (b): ``evaluation_goals``, ``info["hard_goal"]``),
 ``asp_jax/UR3eBox-v0`` (the same with the open box of issue 40 (a): a wall touched ends the episode,
@@ -338,19 +338,19 @@ class PointMazeEnv(PointMassEnv):
 
 
 ENV_IDS = {
-    "asp_jax/UR3eReach-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "sparse"}, UR3E_MAX_EPISODE_STEPS),
-    "asp_jax/UR3eReachDense-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "dense"}, UR3E_MAX_EPISODE_STEPS),
-    "asp_jax/UR3eReachRandomInit-v0": ("asp_jax.gym:UR3eReachEnv", {"reward": "sparse", "init": "random"},
+    "asp_jax/UR3eReach-v0": ("asp_jax.apps.gym:UR3eReachEnv", {"reward": "sparse"}, UR3E_MAX_EPISODE_STEPS),
+    "asp_jax/UR3eReachDense-v0": ("asp_jax.apps.gym:UR3eReachEnv", {"reward": "dense"}, UR3E_MAX_EPISODE_STEPS),
+    "asp_jax/UR3eReachRandomInit-v0": ("asp_jax.apps.gym:UR3eReachEnv", {"reward": "sparse", "init": "random"},
                                        UR3E_MAX_EPISODE_STEPS),
-    "asp_jax/UR3eNearBase-v0": ("asp_jax.gym:UR3eReachEnv",
+    "asp_jax/UR3eNearBase-v0": ("asp_jax.apps.gym:UR3eReachEnv",
                                 {"reward": "sparse", "goal_sampler": "uniform", "hard_region": "near_base"},
                                 UR3E_MAX_EPISODE_STEPS),
-    "asp_jax/UR3eBox-v0": ("asp_jax.gym:UR3eReachEnv",
+    "asp_jax/UR3eBox-v0": ("asp_jax.apps.gym:UR3eReachEnv",
                            {"reward": "sparse", "goal_sampler": "uniform", "hard_region": "box"},
                            UR3E_MAX_EPISODE_STEPS),
-    "asp_jax/PointMass1D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 1}, POINTMASS_MAX_EPISODE_STEPS),
-    "asp_jax/PointMass2D-v0": ("asp_jax.gym:PointMassEnv", {"dim": 2}, POINTMASS_MAX_EPISODE_STEPS),
-    "asp_jax/PointMaze-v0": ("asp_jax.gym:PointMazeEnv", {}, MAZE_MAX_EPISODE_STEPS),
+    "asp_jax/PointMass1D-v0": ("asp_jax.apps.gym:PointMassEnv", {"dim": 1}, POINTMASS_MAX_EPISODE_STEPS),
+    "asp_jax/PointMass2D-v0": ("asp_jax.apps.gym:PointMassEnv", {"dim": 2}, POINTMASS_MAX_EPISODE_STEPS),
+    "asp_jax/PointMaze-v0": ("asp_jax.apps.gym:PointMazeEnv", {}, MAZE_MAX_EPISODE_STEPS),
 }
 
 

@@ -1,5 +1,7 @@
 """Any goal env of this package (``asp_jax.envs.base.GoalEnv``) through MuJoCo Playground's ``MjxEnv``
-interface, so Playground's training wrapper and Brax's trainers (``asp_jax.brax_compat``) run it.
+interface, so Playground's training wrapper and Brax's trainers (``asp_jax.apps.brax_compat``) run it;
+``UR3ePlayground`` is the UR3e reaching task (thesis §4.1.3) so, set by a Playground config (the Brax
+registration ``asp_jax_ur3e`` stays as it is).
 
 Optional: needs ``pip install playground`` (0.2.0 installs beside this package's pinned jax 0.10.2,
 mujoco / mujoco-mjx 3.17.0 and brax 0.14.2 without changing them; it adds warp-lang and ml-collections).
@@ -22,6 +24,8 @@ from mujoco_playground import MjxEnv
 from mujoco_playground import State as PlaygroundState
 
 from asp_jax.envs.base import GoalEnv, State
+from asp_jax.envs.ur3e import task
+from asp_jax.envs.ur3e.env import UR3e
 
 
 class PlaygroundAdapter(MjxEnv):
@@ -63,3 +67,23 @@ class PlaygroundAdapter(MjxEnv):
     @property
     def mjx_model(self):
         return self.env.sys
+
+
+def default_config() -> config_dict.ConfigDict:
+    """Playground's config: control and physics steps (10 Hz decisions of 10 x 0.01 s) and the UR3e's options."""
+    return config_dict.create(ctrl_dt=task.TIMESTEP * task.N_FRAMES, sim_dt=task.TIMESTEP, episode_length=100,
+                              reward="sparse", init="home", goal_sampler="spherical",
+                              success_radius=task.SUCCESS_RADIUS, physics="fast")
+
+
+class UR3ePlayground(PlaygroundAdapter):
+    def __init__(self, config: config_dict.ConfigDict | None = None, config_overrides: dict | None = None):
+        c = config or default_config()
+        if config_overrides:
+            c.update_from_flattened_dict(config_overrides)
+        super().__init__(UR3e(reward=c.reward, init=c.init, goal_sampler=c.goal_sampler,
+                              success_radius=c.success_radius, physics=c.physics), c)
+
+    @property
+    def xml_path(self) -> str:
+        return str(task.model_path())

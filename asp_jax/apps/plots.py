@@ -32,7 +32,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
-from asp_jax import stats
+from asp_jax.apps import stats
 from asp_jax.rundir import read_config_dict, read_curriculum, read_metrics_table, table_columns, without_seed_ids
 
 SMOOTH = 5  # evaluations in the moving average (thesis)
@@ -183,7 +183,7 @@ def _dashes(i: int) -> str:
 
 def _env_text(runs: list[Run]) -> str:
     envs = sorted({r.env + (f" {r.dim}-D" if r.env == "pointmass" and r.dim else "")
-                   + (f", {r.reward} reward" if r.reward and r.env != "pendulum" else "") for r in runs})
+                   + (f", {r.reward} reward" if r.reward else "") for r in runs})
     return "; ".join(envs)
 
 
@@ -444,7 +444,7 @@ def markdown_table(rows: list[dict], at_episodes: tuple[int, ...] = (), compare:
     bootstrap 95 % CI over seeds and the per-seed values at each episode of ``at_episodes`` and at the last
     evaluation, and the interquartile mean at the compared episode (the last of ``at_episodes``, else each
     seed's last evaluation); "–" where no seed got there. ``compare``: a second table, every row against the
-    first (``asp_jax.stats.compare``: exact permutation p, Holm-adjusted over the table, P(row > first))."""
+    first (``asp_jax.apps.stats.compare``: exact permutation p, Holm-adjusted over the table, P(row > first))."""
     def cell(vals):
         v = stats.finite(vals)
         if not len(v):

@@ -1,8 +1,8 @@
-"""Run a trained policy outside JAX: ``asp_jax.policy.load(run_dir, seed=0).act(observation, goal)``.
+"""Run a trained policy outside JAX: ``asp_jax.apps.policy.load(run_dir, seed=0).act(observation, goal)``.
 
 ``act`` takes a NumPy observation (and a goal for goal-conditioned envs) and returns the deterministic
 action in policy units, [-1, 1] per dimension: what every env of this package takes, the JAX envs'
-``step`` and the Gymnasium envs of ``asp_jax.gym`` alike (``asp_jax/UR3eReach-v0``:
+``step`` and the Gymnasium envs of ``asp_jax.apps.gym`` alike (``asp_jax/UR3eReach-v0``:
 ``env.step(pi.act(obs["observation"], obs["desired_goal"]))``). Each env scales it to its own units in
 one place; ``scale_action(pi.env, a)`` shows them (UR3e: joint-target deltas in radians, at most 3°;
 point mass: displacement; Pendulum: torque).

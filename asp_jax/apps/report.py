@@ -12,7 +12,7 @@ An entry compares evaluation success unless it names another ``column`` of metri
 -->`` of RESULTS.md, or of the file the table names (``file: README.md``); the text around them is the
 author's. Each row gives its column (evaluation success unless it names another) at the
 compared episode: mean, BCa bootstrap 95 % CI over seeds, per-seed values, interquartile mean
-(``asp_jax.stats``); the verdict against a numeric thesis reading is "within noise" where the CI holds it,
+(``asp_jax.apps.stats``); the verdict against a numeric thesis reading is "within noise" where the CI holds it,
 else "above" or "below" it; a table's pairs get exact permutation tests with Holm's correction over the
 table. ``asp-jax report --check`` writes nothing and exits non-zero when RESULTS.md's tables differ from
 what the data give, when an id of the registry's ``required`` list has no row (and no ``dropped`` reason),
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from asp_jax import plots, stats
+from asp_jax.apps import plots, stats
 from asp_jax.errors import UserError
 from asp_jax.files import atomic_write_text, read_text
 

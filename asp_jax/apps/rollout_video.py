@@ -4,7 +4,7 @@ Bob (deterministic) reaches goals from the home pose, each proposed there by the
 (``curricula.base.Teacher.show``): a target-space goal, or for ASP Alice (stochastic, as in training)
 reaching it first, whose episode is drawn before Bob's. Joint angles come from the observations (one
 frame per 0.1 s decision, so ``fps=10`` is real time) and are drawn by
-:func:`asp_jax.render.render_trajectories`.
+:func:`asp_jax.apps.render.render_trajectories`.
 """
 
 from __future__ import annotations
@@ -16,8 +16,9 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from asp_jax import render, rundir, train
+from asp_jax import rundir, train
 from asp_jax.agents import td3
+from asp_jax.apps import render
 from asp_jax.envs.ur3e import task as ur3e_task
 from asp_jax.errors import UserError
 from asp_jax.rollout import bob_episode

@@ -234,8 +234,6 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
     out_dir = Path(out_dir)
     if (out_dir / "trials.csv").exists():
         raise RunError(f"{out_dir}: already holds a sweep; use another --out")
-    if cfg.curriculum.name == "none":
-        raise UserError("sweep needs a curriculum run (random, asp or her), not curriculum none")
     if objective not in ("final", "time"):
         raise UserError(f"--objective {objective!r}: expected final or time")
     if seeds_per_trial < 1:
@@ -318,11 +316,11 @@ def run(cfg: C.Config, out_dir: Path, trials: int, space_name: str = "thesis", r
                 return False
             return None
 
-        summary = train.run(gcfg, out_dir / f"group_{g}", progress=progress, plots=False, seeds=seeds,
-                            init_hook=None if own_program else
-                            (lambda st, prog, idx=idx: _set_traced(st, prog, [values[i] for i in idx])),
-                            traced_train_freq=any(p.field == "td3.train_freq" and p.traced for p in space),
-                            progress_fn=stop)
+        summary = train.run_group(gcfg, out_dir / f"group_{g}", seeds,
+                                  init_hook=None if own_program else
+                                  (lambda st, prog, idx=idx: _set_traced(st, prog, [values[i] for i in idx])),
+                                  traced_train_freq=any(p.field == "td3.train_freq" and p.traced for p in space),
+                                  progress_fn=train.chain(train.BAR if progress else None, stop))
         atomic_write_json(out_dir / f"group_{g}" / "trials.json",
                           [{"trial": i, "seeds": seeds if own_program else [cfg.train.seed + i], **values[i]}
                            for i in idx])

@@ -13,12 +13,10 @@ from typing import Any
 from asp_jax import config
 from asp_jax.envs.base import GoalEnv, State
 from asp_jax.envs.maze import PointMaze
-from asp_jax.envs.pendulum import Pendulum
 from asp_jax.envs.pointmass import PointMass
 from asp_jax.envs.ur3e import UR3e
 
-_REGISTRY: dict[str, Callable[..., Any]] = {"pointmass": PointMass, "maze": PointMaze, "pendulum": Pendulum,
-                                            "ur3e": UR3e}
+_REGISTRY: dict[str, Callable[..., Any]] = {"pointmass": PointMass, "maze": PointMaze, "ur3e": UR3e}
 
 
 def register(name: str, factory: Callable[..., Any]) -> None:

@@ -1,5 +1,5 @@
 """The point-mass U-maze in JAX (issue 40 (c)); the task is ``asp_jax.envs.maze_task`` (shared with the
-Gymnasium twin ``asp_jax.gym.PointMazeEnv``). Sparse reward, success terminates, as the point mass.
+Gymnasium twin ``asp_jax.apps.gym.PointMazeEnv``). Sparse reward, success terminates, as the point mass.
 
 Evaluation: ``evaluation_goals(n)`` is the task's fixed set (the trainer's evaluation and ``asp-jax eval``
 use it in place of random target goals), and ``eval_metrics`` adds success on its hard and easy goals

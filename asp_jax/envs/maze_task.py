@@ -16,7 +16,7 @@ evaluation: ``round(HARD_SHARE x n)`` goals of the hard subspace and the rest ou
 a fixed NumPy seed, so success per subspace is measured on the same goals by every run. Teachers never
 see the labels: only the evaluation's ``eval_success_hard`` / ``eval_success_easy`` columns use them.
 
-One definition for the JAX env (``asp_jax.envs.maze``) and the Gymnasium twin (``asp_jax.gym``); every
+One definition for the JAX env (``asp_jax.envs.maze``) and the Gymnasium twin (``asp_jax.apps.gym``); every
 function works on numpy and on jax arrays, picking the module from its inputs.
 """
 

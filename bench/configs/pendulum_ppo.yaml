@@ -1,5 +1,5 @@
-# Learner validation only (python bench/validate_learners.py); `asp-jax train` runs goal curricula and
-# refuses curriculum none.
+# Learner validation only (python bench/validate_learners.py, bench/single_task.py); `asp-jax train` runs
+# goal curricula and refuses it.
 # Pendulum-v1 with PPO: RL Baselines3 Zoo's tuned Pendulum-v1 hyperparameters (4 envs x 1024 steps per
 # rollout, minibatches of 64 (4096 / 64 = 64 per epoch), 10 epochs, gamma 0.9, GAE 0.95, lr 1e-3, clip
 # 0.2, no entropy bonus, 1e5 env steps) *without* the zoo's gSDE exploration, which we do not have:
@@ -11,6 +11,6 @@ name: pendulum_ppo
 env: {name: pendulum}
 ppo: {lr: 0.001, clip_eps: 0.2, max_grad_norm: 0.5, epochs: 10, num_minibatches: 64, gamma: 0.9,
       gae_lambda: 0.95, vf_coef: 0.5, ent_coef: 0.0, hidden: 64, layers: 2, max_steps: 200,
-      rollout_steps: 1024, normalize_advantages: true}
-curriculum: {name: none}
-train: {agent: ppo, episodes: 500, num_envs: 4, seeds: 5, eval_every: 100, eval_goals: 20}
+      normalize_advantages: true}
+single_task: {agent: ppo, rollout_steps: 1024}
+train: {episodes: 500, num_envs: 4, seeds: 5, eval_every: 100, eval_goals: 20}

@@ -13,7 +13,7 @@ JAX arithmetic, ~5x cheaper than ``mjx.step`` on CPU under ``vmap``) and the 10t
 |Δqpos| ≤ 2e-6 rad, |Δee| ≤ 7e-7 m; ``bench/bench_env.py --check``; ``tests/test_ur3e.py`` checks a
 shorter batched rollout). ``ChainDynamics`` refuses models outside its assumptions (one hinge/slide joint
 per body, servo actuators, no contacts/limits/tendons, gravity off or fully gravcomp'ed; ``chain.py``).
-Both also match MuJoCo C's ``mj_step`` (``asp_jax.gym``, ``tests/test_gym.py``) because the model clamps
+Both also match MuJoCo C's ``mj_step`` (``asp_jax.apps.gym``, ``tests/test_gym.py``) because the model clamps
 torques with the joints' ``actuatorfrcrange``, which C and MJX treat alike, not with actuator
 ``forcerange`` (see ``models/ur3e.xml``).
 

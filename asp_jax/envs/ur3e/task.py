@@ -1,7 +1,7 @@
 """The UR3e motion-planning task, independent of the simulator (thesis §4.1.3, SPEC §1a).
 
 One definition shared by the MJX env (``asp_jax.envs.ur3e.env``) and the MuJoCo-C/Gymnasium env
-(``asp_jax.gym``), so the two cannot drift apart: joint ranges (Table 4.1), action scaling (eq. 4.2, ±3°
+(``asp_jax.apps.gym``), so the two cannot drift apart: joint ranges (Table 4.1), action scaling (eq. 4.2, ±3°
 per decision), the 16-D observation layout (eq. 4.1), the goal samplers (eq. 4.3 and uniform-in-volume)
 and the rewards (eq. 4.5, with its sign fixed). Every function works on numpy arrays and on jax arrays
 (also under ``jit``/``vmap``): it picks ``numpy`` or ``jax.numpy`` from its inputs. Samplers take
