@@ -1,8 +1,10 @@
 """The host loop (thesis Algorithm 1's outer loop): compiles the program once, runs it chunk by chunk, and
 between chunks writes metrics, the curriculum and checkpoints into the run directory (``asp_jax.rundir``)
-and calls the caller's ``progress_fn`` (the CLI's progress bar and TensorBoard, sweeps and benchmarks).
+and calls the caller's ``progress_fn`` (by default a progress bar, ``ProgressBar``; ``chain`` combines it
+with the CLI's TensorBoard writer, a sweep's or a benchmark's own).
 
-Public API: ``run(cfg, out_dir, progress_fn=...)``, ``resume(run_dir, ...)``, ``restore(run_dir)`` (the
+Public API: ``run(cfg, out_dir, progress_fn=...)``, ``run_group`` (a sweep's group of trials),
+``resume(run_dir, ...)``, ``restore(run_dir)`` (the
 program and state of a run's latest checkpoint, for ``eval``, ``render`` and ``policy.load``), and the
 pieces a benchmark composes: ``build_sharded``, ``place``, ``seed_array``, ``init_state``,
 ``compile_chunk``, ``compiler_options``.

@@ -160,6 +160,10 @@ def test_migrate_moves_the_teachers_keys_and_drops_what_the_run_ignored():
                      "curriculum.mega_bandwidth = 0.3 dropped: teacher 'asp' ignores it (and the run did)"]
     assert C.migrate(new) == (new, [])  # today's layout comes back unchanged
     assert C.migrate({"curriculum": {"name": "random", "her_k": 4}})[0]["curriculum"] == {"name": "random"}
+    # the single-task keys of resolved configs before they left the core (issue 38)
+    new, notes = C.migrate({"train": {"agent": "td3", "episodes": 8}, "ppo": {"rollout_steps": 2048, "lr": 0.1}})
+    assert new == {"train": {"episodes": 8}, "ppo": {"lr": 0.1}} and len(notes) == 2
+    assert "single_task.agent" in notes[0] and "single_task.rollout_steps" in notes[1]
 
 
 def test_config_migrate_rewrites_an_old_file_keeping_its_comments(tmp_path):

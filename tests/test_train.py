@@ -353,6 +353,10 @@ def test_resume_continues_exactly_and_refuses_changed_config(tmp_path):
     assert s["stopped_early"] and s["episodes"] == 8 and len(seen) == 1
     assert seen[0]["episodes"] == 8 and seen[0]["eval_success"].shape == (2,) and len(seen[0]["rows"]) == 2
     assert len(read_metrics(tmp_path / "cut")) == 2
+    # a run directory of before issue 38's last part holds the single-task keys in its resolved config
+    saved = (tmp_path / "cut" / "config.yaml").read_text()
+    (tmp_path / "cut" / "config.yaml").write_text(saved.replace("train:\n", "train:\n  agent: td3\n", 1)
+                                                  .replace("ppo:\n", "ppo:\n  rollout_steps: 2048\n", 1))
     train.resume(tmp_path / "cut", progress_fn=None)
     assert _strip_wall(read_metrics(tmp_path / "cut")) == _strip_wall(read_metrics(tmp_path / "full"))
     for f in sorted((tmp_path / "full" / "curriculum").glob("*.npz")):
