@@ -184,6 +184,9 @@ class TD3Config:
     uniform_target_noise: bool = _f(False, doc="reproduce the thesis's uniform target-noise bug (§5.3)")
     critic_layernorm: bool = _f(False, doc="a LayerNorm before each hidden ReLU of the critics (FastTD3, CrossQ; "
                                            "issue 42)")
+    n_step: int = _f(1, lo=1, hi=50, doc="n-step returns: each of Bob's minibatch rows sums gamma^j r_j over its "
+                                         "episode's next n steps (rewards recomputed for a relabelled goal), stops "
+                                         "at a termination and bootstraps with gamma^steps (issue 42); 1 = one-step")
     hidden: int = _f(128, lo=1)
     layers: int = _f(2, lo=1, hi=8)
     max_steps: int = _f(100, lo=1, doc="Bob's time limit (steps)")

@@ -14,6 +14,12 @@ episode that holds row ``p`` is then row ``p - ep_t + j (mod capacity)``. A row 
 every later row of its episode in the buffer too (rows are overwritten oldest first), so ``future`` and
 ``final`` never read an overwritten row; ``episode`` may, for the oldest episode only.
 
+n-step returns (``td3.n_step`` = n > 1, issue 42): each row also carries its episode's next n steps
+(``with_n_step``): their rewards and terminations for the row's goal (recomputed where it was relabelled),
+``n_alive`` (step j counts: still in the episode and no termination before it) and, as ``next_obs``, the
+observation after the last counted step; Bob's critic sums gamma^j r_j and bootstraps with gamma^steps
+(``agents.td3.td_target``), so the return stays correct under relabelling and stops at a success.
+
 The HER teacher (``asp_jax.curricula.her``) is random goals with every minibatch relabelled here;
 ``curriculum.hindsight`` relabels (with ``curriculum.her``) the minibatches of the other teachers the same way
 (``curricula.base.Teacher.minibatch``).
@@ -69,9 +75,35 @@ def relabel_batch(env, tr: dict, goal: jax.Array, terminal: str = "success") -> 
     return tr | {"goal": goal, "reward": env.compute_reward(tr["achieved_next"], goal), "terminal": done}
 
 
-def minibatch(her, env, buffer, idx: jax.Array, key: jax.Array) -> dict:
-    """Rows ``idx`` of Bob's replay for one update, relabelled with the ``curriculum.her`` config ``her``'s
-    ``k``, ``strategy`` and ``terminal``."""
-    if her.k > 0:
-        return relabelled(env, buffer, idx, key, her.k, her.strategy, her.terminal)
-    return replay.gather(buffer, idx)
+def with_n_step(env, buffer, idx: jax.Array, rows: dict, n: int, recompute: bool, terminal: str = "success") -> dict:
+    """``rows`` (rows ``idx`` of Bob's replay, maybe relabelled) with their next ``n`` steps of the same
+    episode for each row's goal: ``n_rewards`` and ``n_alive`` [batch, n], ``next_obs`` after the last
+    counted step, ``terminal`` where a counted step terminates. ``recompute``: rewards and terminations
+    for the row's goal by the env (``terminal`` as in ``relabel_batch``), else as stored (no relabelling)."""
+    j = jnp.arange(n)
+    later = replay.gather(buffer, (idx[:, None] + j[None]) % buffer.capacity)  # [batch, n, ...]
+    in_episode = rows["ep_t"][:, None] + j[None] < rows["ep_len"][:, None]
+    if recompute:
+        goal = jnp.broadcast_to(rows["goal"][:, None], later["achieved_next"].shape)
+        reward = env.compute_reward(later["achieved_next"], goal)
+        done = env.is_success(later["achieved_next"], goal) if terminal == "success" else later["terminal"]
+    else:
+        reward, done = later["reward"], later["terminal"]
+    done = done.astype(bool) & in_episode
+    ended_before = jnp.cumsum(done, axis=1) - done > 0
+    alive = in_episode & ~ended_before
+    last = jnp.sum(alive, axis=1) - 1
+    next_obs = jnp.take_along_axis(later["next_obs"], last[:, None, None], axis=1)[:, 0]
+    return rows | {"n_rewards": reward.astype(jnp.float32), "n_alive": alive, "next_obs": next_obs,
+                   "terminal": jnp.any(alive & done, axis=1)}
+
+
+def minibatch(her, env, buffer, idx: jax.Array, key: jax.Array, n_step: int = 1, relabel: bool = True) -> dict:
+    """Rows ``idx`` of Bob's replay for one update, relabelled (``relabel``) with the ``curriculum.her``
+    config ``her``'s ``k``, ``strategy`` and ``terminal``; with ``n_step`` > 1 their n-step returns."""
+    recompute = relabel and her.k > 0
+    rows = relabelled(env, buffer, idx, key, her.k, her.strategy, her.terminal) if recompute else \
+        replay.gather(buffer, idx)
+    if n_step > 1:
+        rows = with_n_step(env, buffer, idx, rows, n_step, recompute, her.terminal)
+    return rows

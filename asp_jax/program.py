@@ -31,7 +31,7 @@ from flax import struct
 
 from asp_jax import curricula, diversity, replay
 from asp_jax.agents import td3
-from asp_jax.config import Config
+from asp_jax.config import Config, ConfigError
 from asp_jax.envs import make_from_config
 from asp_jax.evaluate import eval_key, evaluate_bob
 from asp_jax.rollout import bob_episode, bob_example, bob_rows  # noqa: F401  (bob_example: the host's too)
@@ -54,11 +54,11 @@ class SeedState:
 
 
 def to_td3_batch(rows: dict) -> td3.Transition:
-    """Bob's input is s || g; ``weight`` and ``demo`` pass through where the minibatch has them."""
+    """Bob's input is s || g; ``weight``, ``demo`` and the n-step rows pass through where the minibatch has them."""
     return td3.Transition(
         obs=jnp.concatenate([rows["obs"], rows["goal"]], -1), action=rows["action"], reward=rows["reward"],
         next_obs=jnp.concatenate([rows["next_obs"], rows["goal"]], -1), terminal=rows["terminal"],
-        weight=rows.get("weight"), demo=rows.get("demo"),
+        **{k: rows.get(k) for k in td3.OPTIONAL_FIELDS},
     )
 
 
@@ -88,7 +88,11 @@ class Program:
     def build(cls, cfg: Config) -> Program:
         env = make_from_config(cfg.env)
         bob = td3.from_config(cfg.td3, env.obs_dim + env.goal_dim, env.action_dim)
-        return cls(cfg, env, bob, curricula.make(cfg, env, bob))
+        teacher = curricula.make(cfg, env, bob)
+        if cfg.td3.n_step > 1 and teacher.extra_rows:
+            raise ConfigError(f"td3.n_step = {cfg.td3.n_step}: teacher {cfg.curriculum.name!r} appends rows of its "
+                              "own to Bob's minibatches, which hold single transitions; use td3.n_step: 1")
+        return cls(cfg, env, bob, teacher)
 
     # -- sizes ------------------------------------------------------------------------------------
     @property

@@ -81,11 +81,17 @@ def train_mesh(seeds: int, num_envs: int, devices: int | None = None, seed_axis:
     return Mesh(np.array(avail[:n_s * n_b]).reshape(n_s, n_b), (seed_axis, batch_axis))
 
 
+def seed_axis_sharding(mesh) -> NamedSharding:
+    """The sharding of an array split on its leading (seed) axis over ``mesh``'s first axis; as a jit
+    ``in_shardings`` / ``out_shardings`` it applies to every leaf."""
+    return NamedSharding(mesh, P(mesh.axis_names[0]))
+
+
 def leading_axis_sharding(mesh, tree):
     """NamedSharding splitting axis 0 of every leaf of ``tree`` over ``mesh`` (the vmapped seed axis)."""
-    spec = NamedSharding(mesh, P(mesh.axis_names[0]))
+    spec = seed_axis_sharding(mesh)
     return jax.tree.map(lambda _: spec, tree)
 
 
-__all__ = ["DEVICE_FLAG", "MeshError", "host_device_flags", "leading_axis_sharding", "seed_devices",
-           "set_host_devices", "train_mesh"]
+__all__ = ["DEVICE_FLAG", "MeshError", "host_device_flags", "leading_axis_sharding", "seed_axis_sharding",
+           "seed_devices", "set_host_devices", "train_mesh"]

@@ -221,17 +221,17 @@ def compiler_options(cfg: C.Config) -> dict:
 def compile_chunk(prog, state, seeds, mesh=None):
     """AOT-compiles the vmapped chunk once; the compiled object cannot retrace or recompile. With a
     ``mesh``, the seed axis of the state, the seeds and every output is split over its devices (seeds
-    are independent, so XLA partitions the program with no communication)."""
+    are independent, so XLA partitions the program with no communication). The seconds returned count
+    tracing, lowering and compiling (before 2026-12-23 a sharded run's ``compile_seconds`` left out its
+    first trace: 20 s of the fast config's 60 s with 5 seeds)."""
+    t0 = time.perf_counter()
     split_batch = prog.batch_sharding is not None
     chunk = jax.vmap(prog.chunk, spmd_axis_name="seeds" if split_batch else None)
     if mesh is None or mesh.size == 1:
         fn = jax.jit(chunk, donate_argnums=0)
-    else:
-        lead = sharding.leading_axis_sharding
-        out_sh = lead(mesh, jax.eval_shape(chunk, state, seeds))
-        fn = jax.jit(chunk, in_shardings=(lead(mesh, state), lead(mesh, seeds)), out_shardings=out_sh,
-                     donate_argnums=0)
-    t0 = time.perf_counter()
+    else:  # one sharding for every leaf (all have the seed axis first)
+        seed_axis = sharding.seed_axis_sharding(mesh)
+        fn = jax.jit(chunk, in_shardings=seed_axis, out_shardings=seed_axis, donate_argnums=0)
     with _runtime.serial_cpu_qr():
         compiled = fn.lower(state, seeds).compile(compiler_options=compiler_options(prog.cfg))
     return compiled, time.perf_counter() - t0

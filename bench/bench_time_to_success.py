@@ -15,10 +15,12 @@ deterministic policy (§7.1). Runs (``--runs``, each in its own process, one aft
 - ``asp-fast-N``: ``configs/ur3e_sparse_her_fast.yaml`` with N seeds in one program.
 
 N = 1 or 5. A run name ending ``@alt`` runs under ``--alt-python`` (another venv: e.g. jax 0.12 beside the
-pinned 0.10.2, issue 39), in the same invocation. A suffix ``-sK`` runs seed K alone (``asp-fast-1-s2``;
-N must be 1), so ``--runs asp-fast-1-s0 asp-fast-1-s1 asp-fast-1-s2 sb3-fast-1-s0 ...`` races 3 seeds per
-side, each run alone, and the table ends with each side's median time to 0.5 and 0.8 over its seeds (a seed
-that did not reach a threshold counts as its budget, and the median is then marked as a bound).
+pinned 0.10.2, issue 39), in the same invocation; ``asp-fast-5:td3.n_step=3,td3.batch_size=256`` runs the
+recipe with those ``--set`` overrides (issue 42's options). A suffix ``-sK`` runs seed K alone
+(``asp-fast-1-s2``; N must be 1), so ``--runs asp-fast-1-s0 asp-fast-1-s1 asp-fast-1-s2 sb3-fast-1-s0 ...``
+races 3 seeds per side, each run alone, and the table ends with each side's median time to 0.5 and 0.8 over
+its seeds (a seed that did not reach a threshold counts as its budget, and the median is then marked as a
+bound).
 SB3's N seeds run as N processes at once (what an SB3 user does with 5 seeds), each with one torch thread;
 asp_jax's N seeds are one process. Each run stops at ``--stop-at`` mean evaluation success
 (default 0.8; 0 = never), at its config's end, or at ``--budget`` seconds, whichever comes first; a run that
@@ -93,7 +95,7 @@ def _finish(out: Path, extra: dict) -> None:
 
 
 def worker_asp(out: Path, recipe: str, seeds: int, budget: float, stop_at: float, t_launch: float,
-               seed: int = 0) -> None:
+               seed: int = 0, overrides: list[str] | None = None) -> None:
     from asp_jax import sharding
 
     sharding.set_host_devices(min(seeds, 8))  # one CPU device per seed, as 'asp-jax train' lays them out
@@ -102,7 +104,8 @@ def worker_asp(out: Path, recipe: str, seeds: int, budget: float, stop_at: float
     from asp_jax import config as C
     from asp_jax import train
 
-    cfg = C.load(CONFIGS[recipe], {"train.seeds": seeds, "train.checkpoint_every": 0, "train.seed": seed})
+    over = {"train.seeds": seeds, "train.checkpoint_every": 0, "train.seed": seed}
+    cfg = C.load(CONFIGS[recipe], list(overrides or []) + [f"{k}={v}" for k, v in over.items()])
     rows: list[dict] = []
 
     def progress(info):
@@ -198,6 +201,7 @@ def time_to(points: list[dict], threshold: float) -> dict | None:
 def run_one(name: str, budget: float, stop_at: float, warm_cache: bool, alt_python: str | None = None) -> dict:
     """One run in its own process(es); a name ending ``@alt`` runs under ``alt_python`` (another venv)."""
     plain, _, alt = name.partition("@")
+    plain, _, sets = plain.partition(":")
     lib, recipe, n, *suffix = plain.split("-")
     seeds, seed0 = int(n), int(suffix[0][1:]) if suffix else 0
     out = Path(tempfile.mkdtemp(prefix=f"tts_{name}_"))
@@ -211,8 +215,9 @@ def run_one(name: str, budget: float, stop_at: float, warm_cache: bool, alt_pyth
             "--budget", str(budget), "--stop-at", str(stop_at), "--t-launch", repr(t_launch)]
     if lib == "asp":
         dirs = [out]
-        procs = [subprocess.Popen(base + ["--worker-out", str(out), "--seeds", str(seeds), "--seed", str(seed0)],
-                                  env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)]
+        extra = [a for kv in sets.split(",") if kv for a in ("--set", kv)]
+        args = ["--worker-out", str(out), "--seeds", str(seeds), "--seed", str(seed0)] + extra
+        procs = [subprocess.Popen(base + args, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)]
     else:
         dirs = [out / f"seed{s}" for s in range(seed0, seed0 + seeds)]
         for d in dirs:
@@ -239,7 +244,7 @@ def run_one(name: str, budget: float, stop_at: float, warm_cache: bool, alt_pyth
     reached_stop = bool(last and stop_at > 0 and last["eval_success"] >= stop_at)
     finished = lib == "asp" and info and not info[0].get("stopped_early")
     res = {"name": name, "library": lib, "recipe": recipe, "seeds": seeds, "first_seed": seed0, "python": python,
-           "alt": bool(alt),
+           "alt": bool(alt), "sets": f":{sets}" if sets else "",
            "budget_s": budget, "stop_at": stop_at,
            "process_wall_s": round(time.time() - t_launch, 2), "load_before": load_before,
            "load_after": os.getloadavg(), "evaluations": len(pts),
@@ -347,11 +352,12 @@ def main(argv=None) -> None:
     p.add_argument("--seeds", type=int, default=1, help=argparse.SUPPRESS)
     p.add_argument("--seed", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--t-launch", type=float, help=argparse.SUPPRESS)
+    p.add_argument("--set", action="append", default=[], help=argparse.SUPPRESS)
     a = p.parse_args(argv)
     if a.merge:
         return merge(a.merge, a.json, a.plot)
     if a.worker == "asp":
-        return worker_asp(a.worker_out, a.recipe, a.seeds, a.budget, a.stop_at, a.t_launch, a.seed)
+        return worker_asp(a.worker_out, a.recipe, a.seeds, a.budget, a.stop_at, a.t_launch, a.seed, a.set)
     if a.worker == "sb3":
         return worker_sb3(a.worker_out, a.recipe, a.seed, a.budget, a.stop_at, a.t_launch)
     runs = a.runs or [f"{lib}-{r}-{n}" for lib in ("sb3", "asp") for r in ("thesis", "fast") for n in (1, 5)]
@@ -361,7 +367,10 @@ def main(argv=None) -> None:
     for name in runs:
         if name.endswith("@alt") and not a.alt_python:
             raise SystemExit(f"--runs {name!r}: an @alt run needs --alt-python PATH")
-        parts = name.removesuffix("@alt").split("-")
+        base_name, _, sets = name.removesuffix("@alt").partition(":")
+        if sets and not base_name.startswith("asp-"):
+            raise SystemExit(f"--runs {name!r}: KEY=VALUE overrides (after ':') apply to asp runs only")
+        parts = base_name.split("-")
         seed_ok = len(parts) == 3 or (len(parts) == 4 and parts[2] == "1" and parts[3][:1] == "s"
                                       and parts[3][1:].isdigit())
         if not seed_ok or parts[0] not in ("sb3", "asp") or parts[1] not in CONFIGS or parts[2] not in ("1", "5"):
@@ -393,7 +402,7 @@ def medians(results: list[dict]) -> list[dict]:
     import numpy as np
 
     out = []
-    key = lambda r: f"{r['library']}-{r['recipe']}-{r['seeds']}" + ("@alt" if r.get("alt") else "")
+    key = lambda r: f"{r['library']}-{r['recipe']}-{r['seeds']}" + r.get("sets", "") + ("@alt" if r.get("alt") else "")
     for side in dict.fromkeys(map(key, results)):
         rs = [r for r in results if key(r) == side]
         if len(rs) < 2:

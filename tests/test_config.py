@@ -67,6 +67,8 @@ def test_overrides(tmp_path):
         ("curriculum: {name: asp, asp: {demo_buffer: true, behaviour_cloning: true}}\n", [],
          r"behaviour_cloning false"),
         ("curriculum: {name: asp, asp: {demo_buffer: true, demo_batch: 128}}\n", [], r"demo_batch < td3\.batch_size"),
+        ("curriculum: {name: asp, asp: {demo_buffer: true}}\ntd3: {n_step: 3}\n", [], r"td3\.n_step must be 1"),
+        ("td3: {n_step: 0}\n", [], r"td3\.n_step = 0: must be >= 1"),
         ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 3}}\n", [],
          r"alices = 'svpg' needs .* dividing train"),
         ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 2, alice_updates: episode}}\n", [], r"svpg' needs"),

@@ -382,3 +382,50 @@ def test_her_focus_failure_average_and_weighting_by_hand():
     # P(cell 1) = P(both candidates in 1) + P(one each) x 1.01 / 1.02 = 0.25 + 0.5 x 0.990 = 0.745
     assert np.mean(np.asarray(goals)[:, 0] >= 0.5) == pytest.approx(0.25 + 0.5 * 1.01 / 1.02, abs=0.025)
     assert np.asarray(mine).all()
+
+
+# -- n-step returns under HER relabelling (td3.n_step, issue 42) ---------------------------------------
+
+
+def test_n_step_rows_by_hand_stop_at_a_success_and_at_the_episode_end():
+    """A 3-step episode (achieved 0.1, 0.2, 0.3) then a 2-step one in the buffer; n = 3, goal 0.2 for the
+    first row: step 1 reaches it (reward 1, success ends it), so steps 0-1 count, s' = step 1's next state."""
+    env = envs.make("pointmass", dim=1)
+    buf = _filled_buffer(env, [[0.1, 0.2, 0.3], [1.0, 1.1]])
+    buf = buf.replace(data=buf.data | {"next_obs": buf.data["achieved_next"] * 10})  # tells the rows apart
+    idx = jnp.array([0, 1, 2, 3])
+    rows = replay.gather(buf, idx)
+    rows = rows | {"goal": jnp.array([[0.2], [9.0], [9.0], [1.1]])}
+    out = her.with_n_step(env, buf, idx, rows, 3, recompute=True)
+    np.testing.assert_array_equal(out["n_rewards"][0], [0, 1, 0])
+    np.testing.assert_array_equal(out["n_alive"], [[1, 1, 0], [1, 1, 0], [1, 0, 0], [1, 1, 0]])
+    np.testing.assert_array_equal(out["terminal"], [True, False, False, True])
+    np.testing.assert_allclose(out["next_obs"][:, 0], [2.0, 3.0, 3.0, 11.0])
+    np.testing.assert_array_equal(out["n_rewards"][3, :2], [0, 1])  # 1.1 is reached at its second step
+    # without relabelling the stored rewards and terminations count (the stored goal 9.0: never reached)
+    stored = her.with_n_step(env, buf, idx, replay.gather(buf, idx), 3, recompute=False)
+    np.testing.assert_array_equal(stored["n_alive"], [[1, 1, 1], [1, 1, 0], [1, 0, 0], [1, 1, 0]])
+    np.testing.assert_array_equal(stored["terminal"], [False] * 4)
+    np.testing.assert_allclose(stored["next_obs"][:, 0], [3.0, 3.0, 3.0, 11.0])
+
+
+def test_n_step_td_target_by_hand_and_one_step_equals_the_plain_target():
+    from asp_jax.agents import td3
+
+    spec = td3.TD3Spec(obs_dim=2, action_dim=1, hidden=8, layers=2, batch_size=2)
+    state = td3.init(spec, jax.random.PRNGKey(0), {"gamma": 0.9})
+    key = jax.random.PRNGKey(1)
+    obs, nxt = jnp.array([[0.1, 0.2], [0.3, 0.4]]), jnp.array([[0.5, 0.6], [0.7, 0.8]])
+    base = dict(obs=obs, action=jnp.zeros((2, 1)), next_obs=nxt)
+    q = jnp.min(spec.critic.apply(state.target_critic_params, nxt, td3.target_action(spec, state, nxt, key)), 0)
+    # row 0: rewards 0, 1 then a success (no bootstrap); row 1: three steps, reward 1 at the last, bootstrap 0.9^3
+    b = td3.Transition(**base, reward=jnp.zeros(2), terminal=jnp.array([True, False]),
+                       n_rewards=jnp.array([[0.0, 1.0, 5.0], [0.0, 0.0, 1.0]]),
+                       n_alive=jnp.array([[True, True, False], [True, True, True]]))
+    y = td3.td_target(spec, state, b, key)
+    np.testing.assert_allclose(y, [0.9 * 1.0, 0.81 * 1.0 + 0.729 * float(q[1])], rtol=1e-6)
+    one = td3.Transition(**base, reward=jnp.array([0.5, 1.0]), terminal=jnp.array([False, True]))
+    as_n = td3.Transition(**base, reward=one.reward, terminal=one.terminal, n_rewards=one.reward[:, None],
+                          n_alive=jnp.ones((2, 1), bool))
+    np.testing.assert_allclose(td3.td_target(spec, state, as_n, key), td3.td_target(spec, state, one, key), rtol=1e-6)
+    np.testing.assert_allclose(td3.td_target(spec, state, one, key), [0.5 + 0.9 * float(q[0]), 1.0], rtol=1e-6)

@@ -452,3 +452,12 @@ def test_compilation_is_announced_before_the_first_chunk(tmp_path, capsys):
     assert out[0] == train.COMPILING + " ..."
     assert out[1].startswith("compiled in ") and out[1].endswith(" s") and float(out[1].split()[2]) > 0
     assert "16/16 episodes" in out[2]
+
+
+@pytest.mark.parametrize("teacher", ["her", "random"])
+def test_n_step_returns_train_with_and_without_relabelling(tmp_path, teacher):
+    """td3.n_step = 3 (issue 42) runs end to end under HER and plain random goals; the losses are finite."""
+    cfg = tiny(**{"curriculum.name": teacher, "td3.n_step": 3, "train.seeds": 1})
+    train.run(cfg, tmp_path / teacher, progress_fn=None)
+    rows = read_metrics(tmp_path / teacher)
+    assert len(rows) == 2 and all(np.isfinite(float(r["td3_critic_loss"])) for r in rows)

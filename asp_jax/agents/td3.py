@@ -60,10 +60,12 @@ class Transition:
     terminal: jax.Array  # [...] bool/float: true end, no bootstrap
     weight: Any = None  # [...] importance weights of the squared TD errors (prioritized replay), or None
     demo: Any = None  # [...] bool: a demonstration row (imitation loss on the actor), or None
+    n_rewards: Any = None  # [..., n] n-step returns (td3.n_step): the rewards of the row's next n steps, or None
+    n_alive: Any = None  # [..., n] bool: step j counts (same episode, no termination before it)
 
 
 TRANSITION_FIELDS = ("obs", "action", "reward", "next_obs", "terminal")
-OPTIONAL_FIELDS = ("weight", "demo")
+OPTIONAL_FIELDS = ("weight", "demo", "n_rewards", "n_alive")
 
 
 @struct.dataclass
@@ -180,18 +182,28 @@ def target_action(spec: TD3Spec, state: TD3State, next_obs: jax.Array, key: jax.
     return jnp.clip(next_a + eps, -1.0, 1.0)
 
 
-def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
-    """The critic half of one TD3 update (Algorithm 5 lines 12-15): one Adam step on the twin critics'
-    MSE to y; counts the update in ``state.step``."""
-    b = as_transition(batch)
+def td_target(spec: TD3Spec, state: TD3State, b: Transition, key: jax.Array) -> jax.Array:
+    """y = r + gamma (1 - d) min_i Q_targ_i(s', a') (Algorithm 5 line 13). With n-step rows (``n_rewards``,
+    ``n_alive``): y = sum_j gamma^j r_j over the counted steps + gamma^steps (1 - d) min_i Q_targ_i(s', a'),
+    s' the state after the last counted step."""
     h = state.hyper
-    reward = b.reward.astype(jnp.float32)
-    not_terminal = 1.0 - b.terminal.astype(jnp.float32)
-
-    # y = r + gamma (1 - d) min_i Q_targ_i(s', a')
+    if b.n_rewards is None:
+        reward, boot = b.reward.astype(jnp.float32), h.gamma
+    else:
+        alive = b.n_alive.astype(jnp.float32)
+        powers = h.gamma ** jnp.arange(alive.shape[-1], dtype=jnp.float32)
+        reward, boot = jnp.sum(powers * alive * b.n_rewards, axis=-1), h.gamma ** jnp.sum(alive, axis=-1)
     next_a = target_action(spec, state, b.next_obs, key)
     q_next = jnp.min(spec.critic.apply(state.target_critic_params, b.next_obs, next_a), axis=0)
-    y = jax.lax.stop_gradient(reward + h.gamma * not_terminal * q_next)
+    return jax.lax.stop_gradient(reward + boot * (1.0 - b.terminal.astype(jnp.float32)) * q_next)
+
+
+def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
+    """The critic half of one TD3 update (Algorithm 5 lines 12-15): one Adam step on the twin critics'
+    MSE to y (``td_target``); counts the update in ``state.step``."""
+    b = as_transition(batch)
+    h = state.hyper
+    y = td_target(spec, state, b, key)
 
     w = 1.0 if b.weight is None else b.weight
 
@@ -305,5 +317,5 @@ def update_many(
 
 __all__ = [
     "TD3Hyper", "TD3Spec", "TD3State", "Transition", "act", "actor_update", "as_transition", "critic_update",
-    "from_config", "init", "q1", "target_action", "update", "update_block", "update_many",
+    "from_config", "init", "q1", "target_action", "td_target", "update", "update_block", "update_many",
 ]

@@ -245,6 +245,9 @@ def check(cfg, source: str) -> None:
         raise ConfigError(f"{source}: {sec}.demo_buffer = true needs behaviour_cloning false (got "
                           f"{o.behaviour_cloning}) and demo_batch < td3.batch_size (got {o.demo_batch} >= "
                           f"{cfg.td3.batch_size})")
+    if o.demo_buffer and cfg.td3.n_step > 1:
+        raise ConfigError(f"{source}: {sec}.demo_buffer = true holds single transitions, so td3.n_step must be 1 "
+                          f"(got {cfg.td3.n_step})")
     if o.alices == "svpg" and (o.num_alices < 2 or B % o.num_alices or o.alice_updates != "iteration"
                                or (B // o.num_alices * ppo_cfg.max_steps) % ppo_cfg.num_minibatches):
         raise ConfigError(

@@ -90,8 +90,9 @@ class Teacher:
         return state, buffer, {}
 
     def minibatch(self, state, buffer, idx: jax.Array, key: jax.Array) -> dict:
-        if self.relabels or self.cfg.curriculum.hindsight:
-            return hindsight.minibatch(self.cfg.curriculum.her, self.env, buffer, idx, key)
+        relabel, n = self.relabels or self.cfg.curriculum.hindsight, self.cfg.td3.n_step
+        if relabel or n > 1:
+            return hindsight.minibatch(self.cfg.curriculum.her, self.env, buffer, idx, key, n, relabel)
         return replay.gather(buffer, idx)
 
     def extra(self, state, buffer, key: jax.Array) -> dict | None:
