@@ -187,6 +187,16 @@ class TD3Config:
     n_step: int = _f(1, lo=1, hi=50, doc="n-step returns: each of Bob's minibatch rows sums gamma^j r_j over its "
                                          "episode's next n steps (rewards recomputed for a relabelled goal), stops "
                                          "at a termination and bootstraps with gamma^steps (issue 42); 1 = one-step")
+    num_atoms: int = _f(0, lo=0, hi=1001, doc="a distributional critic (C51, Bellemare et al. 2017, as FastTD3): "
+                                              "each critic's value is a distribution over num_atoms values evenly "
+                                              "spaced in [v_min, v_max], trained by cross-entropy to the projected "
+                                              "target (issue 42); 0 = the expected-value critic")
+    v_min: float = _f(-20.0, doc="the distributional critic's lowest value (sparse reward, gamma 0.95: "
+                                 "-1 / (1 - gamma))")
+    v_max: float = _f(0.0, doc="the distributional critic's highest value (sparse reward: 0)")
+    obs_norm: bool = _f(False, doc="normalise Bob's observations (with their goals) by a running mean and std kept in "
+                                   "his state, merged from each minibatch, clipped to +-5 (HER baselines, FastTD3; "
+                                   "issue 42)")
     hidden: int = _f(128, lo=1)
     layers: int = _f(2, lo=1, hi=8)
     max_steps: int = _f(100, lo=1, doc="Bob's time limit (steps)")
@@ -490,6 +500,10 @@ def _cross_checks(cfg: Config, source: str) -> None:
         raise ConfigError(f"{source}: curriculum.hindsight = true needs curriculum.her.k >= 1 (got {c.her.k})")
     if e.name in ("pointmass", "maze") and e.reward != "sparse":
         raise ConfigError(f"{source}: env.reward = {e.reward!r}: the {e.name} has only the 'sparse' reward")
+    if cfg.td3.num_atoms == 1:
+        raise ConfigError(f"{source}: td3.num_atoms = 1: must be 0 (the expected-value critic) or >= 2 (C51)")
+    if cfg.td3.num_atoms and not cfg.td3.v_min < cfg.td3.v_max:
+        raise ConfigError(f"{source}: td3.v_min = {cfg.td3.v_min} must be below td3.v_max = {cfg.td3.v_max}")
     check = teacher_schema(c.name).check
     if check is not None:  # the teacher's own cross-checks (its options against the rest)
         check(cfg, source)

@@ -1,6 +1,6 @@
 """Bob's learner against this machine's limit: TD3 updates alone, and one training chunk split into parts.
 
-    python bench/bench_learner.py [--quick] [--part updates|profile|all] [--json PATH]
+    python bench/bench_learner.py [--quick] [--part updates|profile|options|all] [--json PATH]
     asp-jax bench learner [--quick] ...
 
 (a) ``updates``: the TD3 update phase alone at the thesis's sizes ([256, 256] at batch 64 and 128, as
@@ -23,6 +23,13 @@
     an iteration's batch shape), the evaluation (timed alone) and the rollouts with the replay writes
     (the rest).
 
+(c) ``options`` (issue 42): for each trial of ``--space`` (default ``configs/sweeps/ur3e_parallel.yaml``, Bob's
+    learner options on top of ``configs/ur3e_sparse_her_fast.yaml``), the FLOPs of one update as XLA counts
+    them (``cost_analysis`` of one ``td3.update_block``, divided by ``policy_delay``: matmuls, C51's
+    projection and softmaxes, LayerNorm, the normaliser; HER and n-step sampling not included), the
+    program's update phase for 5 seeds (updates/s, HER and n-step sampling included) and the GFLOP/s it
+    reaches, next to the matmul peak measured in the same process.
+
 Times are medians of ``--repeats`` calls after a warm-up call (minimum in brackets); the machine's load
 average is printed with every figure, since other work on the cores changes them.
 """
@@ -36,6 +43,7 @@ import os
 import statistics
 import sys
 import time
+from pathlib import Path
 
 SIZES = [(256, 64), (256, 128), (512, 128)]  # (hidden, batch): Table 7.2 / B.4-B.8, and B.1-B.3
 QUICK_SIZES = [(32, 16)]
@@ -329,18 +337,66 @@ def profile_config(a, path: str, n_devices: int) -> dict:
     return row
 
 
+def update_cost(spec) -> float:
+    """XLA's FLOP count of one update (a ``td3.update_block`` of ``policy_delay`` updates, one seed, / delay)."""
+    import jax
+    import jax.numpy as jnp
+
+    from asp_jax.agents import td3
+
+    B, n = spec.batch_size, spec.policy_delay
+    batch = td3.Transition(obs=jnp.ones((B, spec.obs_dim)), action=jnp.zeros((B, spec.action_dim)),
+                           reward=jnp.zeros(B), next_obs=jnp.ones((B, spec.obs_dim)), terminal=jnp.zeros(B, bool))
+    state = td3.init(spec, jax.random.PRNGKey(0))
+    fn = jax.jit(lambda st, bs, ks: td3.update_block(spec, st, bs, ks))
+    cost = fn.lower(state, [batch] * n, list(jax.random.split(jax.random.PRNGKey(1), n))).compile().cost_analysis()
+    cost = cost[0] if isinstance(cost, list) else cost
+    return float(cost["flops"]) / n
+
+
+def part_options(a, n_devices: int) -> list[dict]:
+    from asp_jax import config as C
+    from asp_jax.apps.sweep import load_trial_list
+    from asp_jax.program import Program
+
+    trials = load_trial_list(Path(a.space))
+    peak = None
+    rows = []
+    for i, values in enumerate(trials[:1] if a.quick else trials):
+        over = {"train.seeds": 2 if a.quick else 5, "td3.buffer_size": 20_000 if a.quick else 200_000, **values}
+        if a.quick:
+            over |= {"td3.hidden": 32, "td3.batch_size": 16}
+        prog = Program.build(C.load(a.base, over))
+        sp = prog.bob_spec
+        if peak is None:
+            peak = matmul_peak(a.repeats, sp.hidden, sp.batch_size, a.quick)
+        flops = update_cost(sp)
+        r = program_updates(prog, min(prog.cfg.train.seeds, n_devices), False, a.repeats)
+        ups = r["updates"] / r["median_s"]
+        row = {"trial": i, "options": values, "updates_per_s": round(ups, 1),
+               "updates_per_episode": prog.cfg.td3.train_freq, "batch": sp.batch_size,
+               "mflop_per_update": round(flops / 1e6, 3), "gflops": round(ups * flops / 1e9, 1),
+               "peak_square_gflops": peak["square"]["gflops"], "peak_layer_gflops": peak["layer"]["gflops"],
+               "load": load()}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    return rows
+
+
 def part_profile(a, n_devices: int) -> list[dict]:
     return [profile_config(a, path, n_devices) for path in a.configs.split(",")]
 
 
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--part", choices=("updates", "profile", "all"), default="all")
+    p.add_argument("--part", choices=("updates", "profile", "options", "all"), default="all")
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--sizes", default=",".join(f"{h}x{b}" for h, b in SIZES), help="HIDDENxBATCH,... (--part updates)")
     p.add_argument("--full-grid", action="store_true", help="also 1 seed and 5 seeds on 1 device (--part updates)")
     p.add_argument("--configs", default="configs/ur3e_sparse_her.yaml,configs/ur3e_sparse_asp.yaml",
                    help="configs to profile (--part profile)")
+    p.add_argument("--space", default="configs/sweeps/ur3e_parallel.yaml", help="trials of --part options")
+    p.add_argument("--base", default="configs/ur3e_sparse_her_fast.yaml", help="the config --part options varies")
     p.add_argument("--devices", type=int, default=5, help="host devices (the program's one-per-seed layout)")
     p.add_argument("--json", help="write the rows to this file")
     p.add_argument("--quick", action="store_true", help="tiny sizes, 2 seeds, 1 repeat: a smoke run")
@@ -357,6 +413,8 @@ def main(argv=None) -> None:
         out["updates"] = part_updates(a, a.devices)
     if a.part in ("profile", "all"):
         out["profile"] = part_profile(a, a.devices)
+    if a.part in ("options", "all"):
+        out["options"] = part_options(a, a.devices)
     if a.json:
         from asp_jax.files import atomic_write_json
 

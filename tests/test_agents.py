@@ -17,6 +17,9 @@ from asp_jax.config import PPOConfig, TD3Config
 
 TD3_SPEC = td3.TD3Spec(obs_dim=2, action_dim=1, hidden=32, layers=2, batch_size=32, policy_delay=2)
 DDPG_SPEC = td3.from_config(TD3Config(algo="ddpg", hidden=32, batch_size=32), obs_dim=2, action_dim=1)
+# issue 42's options: a C51 critic (51 atoms on [-1, 2]) with observation normalisation
+C51_SPEC = td3.from_config(TD3Config(hidden=32, batch_size=32, num_atoms=51, v_min=-1.0, v_max=2.0, obs_norm=True),
+                           obs_dim=2, action_dim=1)
 PROBE_HYPER = {"actor_lr": 1e-3, "critic_lr": 3e-3, "tau": 0.05, "expl_noise": 0.1}
 
 
@@ -46,10 +49,10 @@ def _batch(obs, reward, next_obs, terminal, n=32):
 def _q(spec, state, obs):
     obs = jnp.asarray(obs, jnp.float32)
     a = jnp.linspace(-1, 1, 5)[:, None]
-    return spec.critic.apply(state.critic_params, jnp.repeat(obs[None], 5, 0), a)  # [critics, 5]
+    return td3.q_values(spec, state, jnp.repeat(obs[None], 5, 0), a)  # [critics, 5]
 
 
-@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC], ids=["td3", "ddpg"])
+@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC, C51_SPEC], ids=["td3", "ddpg", "c51_obs_norm"])
 def test_td3_probe_one_step_reward_one(spec):
     batch = _batch([[1.0, 0.0]], [1.0], [[0.0, 0.0]], [True])
     state = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER)
@@ -59,7 +62,7 @@ def test_td3_probe_one_step_reward_one(spec):
     np.testing.assert_allclose(q, 1.0, atol=0.05)
 
 
-@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC], ids=["td3", "ddpg"])
+@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC, C51_SPEC], ids=["td3", "ddpg", "c51_obs_norm"])
 def test_td3_probe_two_step_discount_and_truncation_bootstraps(spec):
     # s0 -> s1 with reward 0 and *not* terminal (bootstrapped, like a time-limit truncation), then
     # s1 -> end with reward 1 (terminal). Q(s1) -> 1, Q(s0) -> gamma.
@@ -138,9 +141,9 @@ def test_update_is_critic_then_delayed_actor_step_and_block_equals_updates():
     assert float(m2["actor_updated"]) == 1.0 and float(m2["actor_loss"]) == pytest.approx(float(m_a["actor_loss"]))
     # the actor's loss is -Q_1 alone: the first critic, computed without the second
     a = spec.actor.apply(c2.actor_params, b2.obs)
-    np.testing.assert_allclose(td3.q1(spec, c2.critic_params, b2.obs, a),
+    np.testing.assert_allclose(td3.q1(spec, c2, b2.obs, a),
                                spec.critic.apply(c2.critic_params, b2.obs, a)[0], rtol=1e-6, atol=1e-6)
-    assert float(m_a["actor_loss"]) == pytest.approx(-float(jnp.mean(td3.q1(spec, c2.critic_params, b2.obs, a))),
+    assert float(m_a["actor_loss"]) == pytest.approx(-float(jnp.mean(td3.q1(spec, c2, b2.obs, a))),
                                                       rel=1e-6)
     # a block of policy_delay updates from a multiple of the delay equals the two calls
     blk, m_b = jax.jit(partial(td3.update_block, spec))(state, [b1, b2], [k1, k2])
@@ -164,7 +167,7 @@ def test_action_l2_adds_the_mean_squared_action_to_the_actor_loss():
     pen = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER | {"action_l2": 2.0})
     assert float(pen.hyper.action_l2) == 2.0 and float(plain.hyper.action_l2) == 0.0
     a = spec.actor.apply(plain.actor_params, b.obs)
-    q = jnp.mean(td3.q1(spec, plain.critic_params, b.obs, a))
+    q = jnp.mean(td3.q1(spec, plain, b.obs, a))
     _, m0 = td3.actor_update(spec, plain, b)
     s1, m1 = td3.actor_update(spec, pen, b)
     assert float(m0["actor_loss"]) == pytest.approx(-float(q), rel=1e-5)
@@ -444,8 +447,8 @@ def test_imitation_loss_on_demo_rows_with_the_q_filter():
         spec = dataclasses.replace(TD3_SPEC, q_filter=q_filter, bc_coef=2.0)
         _, m = td3.actor_update(spec, state, b)
         mu = spec.actor.apply(state.actor_params, b.obs)
-        q_pi = td3.q1(spec, state.critic_params, b.obs, mu)
-        keep = b.demo & ((td3.q1(spec, state.critic_params, b.obs, b.action) > q_pi) if q_filter else True)
+        q_pi = td3.q1(spec, state, b.obs, mu)
+        keep = b.demo & ((td3.q1(spec, state, b.obs, b.action) > q_pi) if q_filter else True)
         bc = float(jnp.sum(jnp.where(keep, jnp.sum((mu - b.action) ** 2, -1), 0.0))) / 8
         assert float(m["bc_loss"]) == pytest.approx(bc, rel=1e-5)
         assert float(m["q_filter_kept"]) == pytest.approx(float(jnp.sum(keep)) / 8)
@@ -511,3 +514,116 @@ def test_critic_layernorm_by_hand_and_off_leaves_the_critic_as_before():
     state, _ = td3_train_fixed(spec, state, _batch([[1.0, 0.0]], [1.0], [[0.0, 0.0]], [True]),
                                jax.random.PRNGKey(1), 400)
     np.testing.assert_allclose(_q(spec, state, [1.0, 0.0]), 1.0, atol=0.05)
+
+
+# -- issue 42: a distributional (C51) critic and observation normalisation -----------------------------------
+
+
+def _project_by_hand(values, probs, v_min, v_max, n):
+    """C51's projection as Bellemare et al. write it (floor / ceil, the mass of an atom hit exactly kept)."""
+    dz = (v_max - v_min) / (n - 1)
+    m = np.zeros(probs.shape[:-1] + (n,))
+    for idx in np.ndindex(probs.shape[:-1]):
+        for v, p in zip(values[idx], probs[idx]):
+            b = (min(max(v, v_min), v_max) - v_min) / dz
+            lo, hi = int(np.floor(b)), int(np.ceil(b))
+            if lo == hi:
+                m[idx + (lo,)] += p
+            else:
+                m[idx + (lo,)] += p * (hi - b)
+                m[idx + (hi,)] += p * (b - lo)
+    return m
+
+
+def test_c51_projection_of_known_distributions_onto_the_support():
+    """Atoms 0..4: mass at 0.5 splits half and half, values outside [v_min, v_max] land on the ends; a
+    distribution shifted to 0.5 + 0.5 z gives the hand-computed [0.05, 0.4, 0.45, 0.1, 0]."""
+    spec = td3.TD3Spec(obs_dim=2, action_dim=1, num_atoms=5, v_min=0.0, v_max=4.0)
+    got = td3.project(spec, jnp.array([0.5, 2.0, 5.0, -1.0]), jnp.full(4, 0.25))
+    np.testing.assert_allclose(got, [0.375, 0.125, 0.25, 0.0, 0.25], atol=1e-7)
+    z = spec.support
+    np.testing.assert_allclose(z, [0, 1, 2, 3, 4])
+    got = td3.project(spec, 0.5 + 0.5 * z, jnp.array([0.1, 0.2, 0.3, 0.2, 0.2]))
+    np.testing.assert_allclose(got, [0.05, 0.4, 0.45, 0.1, 0.0], atol=1e-7)
+    rng = np.random.default_rng(0)
+    values, probs = rng.uniform(-1, 5, (3, 7)), rng.dirichlet(np.ones(7), 3)
+    np.testing.assert_allclose(td3.project(spec, jnp.asarray(values, jnp.float32), jnp.asarray(probs, jnp.float32)),
+                               _project_by_hand(values, probs, 0.0, 4.0, 5), atol=1e-6)
+
+
+def test_c51_critic_update_by_hand():
+    """One C51 critic step on a fixed minibatch: the target is the target critic (at the noiseless target
+    action) with the lower expected value, moved to r + gamma (1 - d) z and projected (by hand, floor /
+    ceil); the loss is the sum over the two critics of the mean cross-entropy; TD errors and Q are on the
+    expected values."""
+    spec = td3.from_config(TD3Config(hidden=8, layers=1, batch_size=4, num_atoms=5, v_min=0.0, v_max=4.0),
+                           obs_dim=2, action_dim=1)
+    state = td3.init(spec, jax.random.PRNGKey(0), {"target_noise": 0.0, "gamma": 0.5})
+    # target critics unlike the current ones, so the test tells them apart
+    state = state.replace(target_critic_params=spec.critic.init(jax.random.PRNGKey(9), jnp.zeros((1, 2)),
+                                                                jnp.zeros((1, 1))))
+    rng = np.random.default_rng(1)
+    b = td3.Transition(obs=jnp.asarray(rng.normal(size=(4, 2)), jnp.float32),
+                       action=jnp.asarray(rng.uniform(-1, 1, (4, 1)), jnp.float32),
+                       reward=jnp.array([0.5, 1.0, 3.0, -1.0]),
+                       next_obs=jnp.asarray(rng.normal(size=(4, 2)), jnp.float32),
+                       terminal=jnp.array([False, False, False, True]))
+    new, m = td3.critic_update(spec, state, b, jax.random.PRNGKey(2))
+
+    def softmax(x):
+        e = np.exp(x - x.max(-1, keepdims=True))
+        return e / e.sum(-1, keepdims=True)
+
+    z = np.arange(5.0)
+    next_a = np.asarray(spec.actor.apply(state.target_actor_params, b.next_obs))
+    p_next = softmax(np.asarray(spec.critic.apply(state.target_critic_params, b.next_obs, jnp.asarray(next_a)),
+                                np.float64))  # [2, 4, 5]
+    lower = np.argmin(p_next @ z, axis=0)
+    p = p_next[lower, np.arange(4)]
+    tz = np.asarray(b.reward)[:, None] + 0.5 * (1.0 - np.asarray(b.terminal, np.float64))[:, None] * z
+    target = _project_by_hand(tz, p, 0.0, 4.0, 5)
+    logits = np.asarray(spec.critic.apply(state.critic_params, b.obs, b.action), np.float64)
+    log_p = logits - logits.max(-1, keepdims=True)
+    log_p = log_p - np.log(np.exp(log_p).sum(-1, keepdims=True))
+    loss = sum(np.mean(-np.sum(target * log_p[c], -1)) for c in range(2))
+    q = softmax(logits) @ z
+    assert float(m["critic_loss"]) == pytest.approx(loss, rel=1e-5)
+    assert float(m["q_mean"]) == pytest.approx(np.mean(q[0]), rel=1e-5)
+    np.testing.assert_allclose(m["td_abs"], np.max(np.abs(q - target @ z), axis=0), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(td3.q_values(spec, state, b.obs, b.action), q, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(td3.q1(spec, state, b.obs, b.action), q[0], rtol=1e-5, atol=1e-6)
+    assert int(new.step) == 1
+
+
+def test_obs_norm_statistics_by_hand_and_what_the_networks_see():
+    """``td3.obs_norm``: the statistics start at mean 0, var 1, count 0; merged batch by batch they equal the
+    mean and (population) variance of all rows; a critic step merges its minibatch; the actor sees
+    clip((o - mean) / max(std, 0.01), -5, 5) (a component with std below 0.01 is divided by 0.01). Off, the
+    state holds no statistics (runs and checkpoints of before are unchanged)."""
+    spec = td3.from_config(TD3Config(hidden=8, layers=1, batch_size=8, obs_norm=True), obs_dim=3, action_dim=1)
+    state = td3.init(spec, jax.random.PRNGKey(0))
+    np.testing.assert_array_equal(state.obs_stats.mean, 0.0)
+    np.testing.assert_array_equal(state.obs_stats.var, 1.0)
+    rng = np.random.default_rng(0)
+    scale, shift = np.array([1.0, 10.0, 0.001]), np.array([0.0, 5.0, 2.0])
+    x1, x2 = (rng.normal(size=(8, 3)) * scale + shift for _ in range(2))
+    x3 = rng.normal(size=(3, 3)) * scale + shift
+    s = state.obs_stats
+    for x in (x1, x2, x3):
+        s = td3.merge_stats(s, jnp.asarray(x, jnp.float32))
+    allx = np.concatenate([x1, x2, x3])
+    assert float(s.count) == 19
+    np.testing.assert_allclose(s.mean, allx.mean(0), rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(s.var, allx.var(0), rtol=1e-4, atol=1e-9)
+    b = td3.Transition(obs=jnp.asarray(x1, jnp.float32), action=jnp.zeros((8, 1)), reward=jnp.zeros(8),
+                       next_obs=jnp.asarray(x2, jnp.float32), terminal=jnp.zeros(8, bool))
+    new, _ = td3.critic_update(spec, state, b, jax.random.PRNGKey(1))
+    np.testing.assert_allclose(new.obs_stats.mean, x1.mean(0), rtol=1e-5, atol=1e-6)
+    o = np.array([[0.5, 100.0, 2.0005]])
+    seen = np.clip((o - x1.mean(0)) / np.maximum(np.sqrt(x1.var(0)), 0.01), -5, 5)
+    assert seen[0, 1] == 5.0 and 0.01 > np.sqrt(x1.var(0))[2]
+    np.testing.assert_allclose(td3.act(spec, new, jnp.asarray(o, jnp.float32)),
+                               spec.actor.apply(new.actor_params, jnp.asarray(seen, jnp.float32)), rtol=1e-5)
+    off = td3.init(td3.from_config(TD3Config(hidden=8, layers=1, batch_size=8), obs_dim=3, action_dim=1),
+                   jax.random.PRNGKey(0))
+    assert off.obs_stats is None and len(jax.tree.leaves(off)) == len(jax.tree.leaves(state)) - 3

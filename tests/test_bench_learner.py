@@ -42,3 +42,27 @@ def test_quick_update_phase_rows(tmp_path):
     for x in rows:
         assert x["updates_per_s"] > 0 and x["gflops"] > 0 and x["peak_square_gflops"] > 0
     assert rows[1]["seeds"] == 2 and rows[1]["devices"] == 2
+
+
+def test_update_cost_counts_the_matmuls_and_the_options():
+    """XLA's count of one update (``--part options``) holds the matmuls counted by hand and little else for the
+    plain critic; a C51 critic and LayerNorm cost more."""
+    from asp_jax.agents import td3
+    from asp_jax.config import TD3Config
+
+    b = _module()
+    spec = lambda **kw: td3.from_config(TD3Config(hidden=64, batch_size=32, **kw), obs_dim=19, action_dim=5)  # noqa: E731
+    plain = b.update_cost(spec())
+    by_hand = b.update_flops(19, 5, 64, 2, 32, 2)
+    assert by_hand <= plain <= 1.3 * by_hand
+    assert b.update_cost(spec(num_atoms=51)) > 1.2 * plain
+    assert plain < b.update_cost(spec(critic_layernorm=True)) < 1.3 * plain
+
+
+def test_quick_options_rows(tmp_path):
+    out = tmp_path / "options.json"
+    r = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--part", "options", "--json", str(out)],
+                       capture_output=True, text=True, cwd=ROOT, timeout=HANG_GUARD_S)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = json.loads(out.read_text())["options"]
+    assert len(rows) == 1 and rows[0]["options"] == {} and rows[0]["updates_per_s"] > 0 and rows[0]["gflops"] > 0

@@ -69,6 +69,8 @@ def test_overrides(tmp_path):
         ("curriculum: {name: asp, asp: {demo_buffer: true, demo_batch: 128}}\n", [], r"demo_batch < td3\.batch_size"),
         ("curriculum: {name: asp, asp: {demo_buffer: true}}\ntd3: {n_step: 3}\n", [], r"td3\.n_step must be 1"),
         ("td3: {n_step: 0}\n", [], r"td3\.n_step = 0: must be >= 1"),
+        ("td3: {num_atoms: 1}\n", [], r"td3\.num_atoms = 1: must be 0 .* or >= 2"),
+        ("td3: {num_atoms: 51, v_min: 0.0, v_max: 0.0}\n", [], r"td3\.v_min = 0\.0 must be below td3\.v_max"),
         ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 3}}\n", [],
          r"alices = 'svpg' needs .* dividing train"),
         ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 2, alice_updates: episode}}\n", [], r"svpg' needs"),

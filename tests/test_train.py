@@ -461,3 +461,18 @@ def test_n_step_returns_train_with_and_without_relabelling(tmp_path, teacher):
     train.run(cfg, tmp_path / teacher, progress_fn=None)
     rows = read_metrics(tmp_path / teacher)
     assert len(rows) == 2 and all(np.isfinite(float(r["td3_critic_loss"])) for r in rows)
+
+
+def test_bob_options_of_issue_42_train_and_resume_exactly(tmp_path):
+    """A C51 critic with LayerNorm and observation normalisation (issue 42) trains under HER, and a run cut
+    after its first chunk resumes to the same metrics: the normaliser's statistics are saved and restored."""
+    opts = {"curriculum.name": "her", "train.seeds": 1, "td3.num_atoms": 11, "td3.v_min": -5.0, "td3.v_max": 0.0,
+            "td3.critic_layernorm": True, "td3.obs_norm": True}
+    cfg = tiny(**opts)
+    train.run(cfg, tmp_path / "full", progress_fn=None)
+    s = train.run(cfg, tmp_path / "cut", progress_fn=lambda info: False)
+    assert s["stopped_early"]
+    train.resume(tmp_path / "cut", progress_fn=None)
+    rows = read_metrics(tmp_path / "full")
+    assert len(rows) == 2 and all(np.isfinite(float(r["td3_critic_loss"])) for r in rows)
+    assert _strip_wall(read_metrics(tmp_path / "cut")) == _strip_wall(rows)

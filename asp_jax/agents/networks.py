@@ -7,7 +7,8 @@ API:
   (the policy's units). Scaling to the env's units happens in one place: the env's ``step``.
 - ``Critic(hidden, layers, num_critics, layernorm=False)``: ``num_critics`` independent Q-networks on
   ``obs‖action`` (twin critics for TD3, one for DDPG); returns ``[num_critics, ...batch]``. ``layernorm``
-  puts a LayerNorm before each hidden ReLU (FastTD3's and CrossQ's critics; issue 42).
+  puts a LayerNorm before each hidden ReLU (FastTD3's and CrossQ's critics; issue 42); ``atoms`` > 0 makes
+  each critic return logits over that many atoms (a C51 critic), ``[num_critics, ...batch, atoms]``.
 - ``ActorCritic(hidden, layers, action_dim)``: PPO Gaussian policy. Separate mean and value MLPs
   (as SB3's ``MlpPolicy``) and a state-independent ``log_std`` vector initialised at 0 (std 1, §5.3.1).
   Returns ``(mean, log_std, value)``.
@@ -84,6 +85,7 @@ class Critic(nn.Module):
     layers: int
     num_critics: int = 2
     layernorm: bool = False
+    atoms: int = 0  # > 0: each critic returns logits over that many atoms (C51), [num_critics, ...batch, atoms]
 
     @nn.compact
     def __call__(self, obs: jax.Array, action: jax.Array) -> jax.Array:
@@ -95,8 +97,8 @@ class Critic(nn.Module):
             in_axes=None,
             out_axes=0,
             axis_size=self.num_critics,
-        )(self.hidden, self.layers, 1, layernorm=self.layernorm)(x)
-        return qs[..., 0]  # [num_critics, ...batch]
+        )(self.hidden, self.layers, self.atoms or 1, layernorm=self.layernorm)(x)
+        return qs if self.atoms else qs[..., 0]  # [num_critics, ...batch(, atoms)]
 
 
 class ActorCritic(nn.Module):

@@ -31,6 +31,17 @@ replay that scale each row's squared TD error (Schaul et al. 2016), the update t
 priority; and ``demo``, rows from a demonstration buffer, which add an imitation loss to the actor's
 (Nair et al. 2018; the thesis's proposal of §7.4): ``spec.bc_coef x sum_demo f_i ||mu(s_i) - a_i||^2 / n_demo``,
 with the Q-filter f_i = [Q_1(s_i, a_i) > Q_1(s_i, mu(s_i))] (``spec.q_filter``; else f_i = 1).
+
+Options of issue 42 (off by default; off, the update is the one above):
+- ``n_step``: rows carry ``n_rewards``/``n_alive`` (``hindsight.with_n_step``); ``td_target`` sums them.
+- ``num_atoms`` > 0, a distributional critic (C51, Bellemare et al. 2017, as FastTD3): each critic gives
+  logits over atoms z evenly spaced in [v_min, v_max]; the target distribution is the critic's (of the
+  target pair, at a') with the lower expected value, shifted to r + gamma' z and projected back onto z
+  (``project``: m_i = sum_j p_j max(0, 1 - |b_j - i|), b_j = (clip(Tz_j) - v_min) / dz); the loss is each
+  critic's cross-entropy to it. Q = sum_i softmax_i z_i wherever a value is needed (actor, VDS, TD errors).
+- ``obs_norm``: ``state.obs_stats`` (``ObsStats``) holds a running mean and variance of the observations,
+  merged from each critic minibatch (Chan et al.'s parallel formula); every network sees
+  clip((o - mean) / max(std, 0.01), -5, 5) (HER baselines' normaliser: eps 0.01, clip 5).
 """
 
 from __future__ import annotations
@@ -95,6 +106,10 @@ class TD3Spec:
     bc_coef: float = _D.bc_coef  # static, so checkpoints of runs before it restore (TD3Hyper's leaves are unchanged)
     q_filter: bool = _D.q_filter
     critic_layernorm: bool = _D.critic_layernorm
+    num_atoms: int = _D.num_atoms
+    v_min: float = _D.v_min
+    v_max: float = _D.v_max
+    obs_norm: bool = _D.obs_norm
     defaults: TD3Hyper = field(default_factory=TD3Hyper)
 
     @property
@@ -103,7 +118,21 @@ class TD3Spec:
 
     @property
     def critic(self) -> Critic:
-        return Critic(self.hidden, self.layers, self.num_critics, self.critic_layernorm)
+        return Critic(self.hidden, self.layers, self.num_critics, self.critic_layernorm, self.num_atoms)
+
+    @property
+    def support(self) -> jax.Array:
+        """The distributional critic's atoms z [num_atoms]."""
+        return jnp.linspace(self.v_min, self.v_max, self.num_atoms, dtype=jnp.float32)
+
+
+@struct.dataclass
+class ObsStats:
+    """Running statistics of Bob's observations (``obs_norm``): transitions counted, mean and variance."""
+
+    count: jax.Array  # []
+    mean: jax.Array  # [obs_dim]
+    var: jax.Array  # [obs_dim]
 
 
 @struct.dataclass
@@ -116,6 +145,7 @@ class TD3State:
     critic_opt: Any
     hyper: TD3Hyper
     step: jax.Array  # critic updates done
+    obs_stats: Any = None  # ObsStats with obs_norm, else None (the pytree of runs without it is unchanged)
 
 
 _ADAM = common.adam(1e-8)
@@ -135,7 +165,8 @@ def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
         num_critics=1 if ddpg else 2, target_smoothing=not ddpg,
         uniform_target_noise=cfg.uniform_target_noise, bc_coef=getattr(cfg, "bc_coef", 0.0),
         q_filter=getattr(cfg, "q_filter", True), critic_layernorm=getattr(cfg, "critic_layernorm", False),
-        defaults=defaults,
+        num_atoms=getattr(cfg, "num_atoms", 0), v_min=getattr(cfg, "v_min", _D.v_min),
+        v_max=getattr(cfg, "v_max", _D.v_max), obs_norm=getattr(cfg, "obs_norm", False), defaults=defaults,
     )
 
 
@@ -150,11 +181,48 @@ def init(spec: TD3Spec, key: jax.Array, hyper: TD3Hyper | dict | None = None) ->
         target_actor_params=actor_params, target_critic_params=critic_params,
         actor_opt=_ADAM.init(actor_params), critic_opt=_ADAM.init(critic_params),
         hyper=common.as_hyper(TD3Hyper, spec.defaults, hyper), step=jnp.int32(0),
+        obs_stats=(ObsStats(jnp.float32(0.0), jnp.zeros(spec.obs_dim), jnp.ones(spec.obs_dim)) if spec.obs_norm
+                   else None),
     )
 
 
+def merge_stats(stats: ObsStats, x: jax.Array) -> ObsStats:
+    """``stats`` with the rows of ``x`` [..., obs_dim] counted in (Chan et al. 1979: exact for any split)."""
+    x = x.reshape(-1, x.shape[-1]).astype(jnp.float32)
+    n = jnp.float32(x.shape[0])
+    mean, var = jnp.mean(x, axis=0), jnp.var(x, axis=0)
+    total = stats.count + n
+    delta = mean - stats.mean
+    m2 = stats.var * stats.count + var * n + delta ** 2 * stats.count * n / total
+    return ObsStats(total, stats.mean + delta * n / total, m2 / total)
+
+
+def normalise(state: TD3State, obs: jax.Array) -> jax.Array:
+    """What Bob's networks see: ``obs`` itself, or with ``obs_norm`` clip((o - mean) / max(std, 0.01), -5, 5)."""
+    s = state.obs_stats
+    if s is None:
+        return obs
+    return jnp.clip((obs - s.mean) / jnp.maximum(jnp.sqrt(s.var), 1e-2), -5.0, 5.0)
+
+
+def policy(spec: TD3Spec, state: TD3State, params: Any, obs: jax.Array) -> jax.Array:
+    """mu(obs) of the actor ``params`` (the current or the target actor)."""
+    return spec.actor.apply(params, normalise(state, obs))
+
+
+def expected(spec: TD3Spec, out: jax.Array) -> jax.Array:
+    """Q values from the critics' outputs: themselves, or sum_i softmax_i z_i for a C51 critic."""
+    return out if not spec.num_atoms else jax.nn.softmax(out, axis=-1) @ spec.support
+
+
+def q_values(spec: TD3Spec, state: TD3State, obs: jax.Array, action: jax.Array, params: Any = None) -> jax.Array:
+    """Q_i(obs, action) of every critic [num_critics, ...batch] (``params``: the current critics by default)."""
+    params = state.critic_params if params is None else params
+    return expected(spec, spec.critic.apply(params, normalise(state, obs), action))
+
+
 def act(spec: TD3Spec, state: TD3State, obs: jax.Array, key: jax.Array | None = None) -> jax.Array:
-    a = spec.actor.apply(state.actor_params, obs)
+    a = policy(spec, state, state.actor_params, obs)
     if key is not None:
         a = a + state.hyper.expl_noise * jax.random.normal(key, a.shape)
     return jnp.clip(a, -1.0, 1.0)
@@ -171,7 +239,7 @@ def as_transition(data: Any) -> Transition:
 def target_action(spec: TD3Spec, state: TD3State, next_obs: jax.Array, key: jax.Array) -> jax.Array:
     """a'(s') of Algorithm 5 line 13: the target policy, smoothed by clipped noise for TD3."""
     h = state.hyper
-    next_a = spec.actor.apply(state.target_actor_params, next_obs)
+    next_a = policy(spec, state, state.target_actor_params, next_obs)
     if not spec.target_smoothing:
         return next_a
     if spec.uniform_target_noise:  # the thesis's bug: U[0, sigma] instead of N(0, sigma)
@@ -182,10 +250,9 @@ def target_action(spec: TD3Spec, state: TD3State, next_obs: jax.Array, key: jax.
     return jnp.clip(next_a + eps, -1.0, 1.0)
 
 
-def td_target(spec: TD3Spec, state: TD3State, b: Transition, key: jax.Array) -> jax.Array:
-    """y = r + gamma (1 - d) min_i Q_targ_i(s', a') (Algorithm 5 line 13). With n-step rows (``n_rewards``,
-    ``n_alive``): y = sum_j gamma^j r_j over the counted steps + gamma^steps (1 - d) min_i Q_targ_i(s', a'),
-    s' the state after the last counted step."""
+def returns(state: TD3State, b: Transition) -> tuple[jax.Array, jax.Array]:
+    """(R, g) of a target R + g Q(s', a'): (r, gamma (1 - d)), or with n-step rows (``n_rewards``, ``n_alive``)
+    (sum_j gamma^j r_j over the counted steps, gamma^steps (1 - d)), s' the state after the last counted step."""
     h = state.hyper
     if b.n_rewards is None:
         reward, boot = b.reward.astype(jnp.float32), h.gamma
@@ -193,9 +260,35 @@ def td_target(spec: TD3Spec, state: TD3State, b: Transition, key: jax.Array) -> 
         alive = b.n_alive.astype(jnp.float32)
         powers = h.gamma ** jnp.arange(alive.shape[-1], dtype=jnp.float32)
         reward, boot = jnp.sum(powers * alive * b.n_rewards, axis=-1), h.gamma ** jnp.sum(alive, axis=-1)
+    return reward, boot * (1.0 - b.terminal.astype(jnp.float32))
+
+
+def td_target(spec: TD3Spec, state: TD3State, b: Transition, key: jax.Array) -> jax.Array:
+    """y = R + g min_i Q_targ_i(s', a') (Algorithm 5 line 13; R, g from ``returns``): [batch]."""
+    reward, boot = returns(state, b)
     next_a = target_action(spec, state, b.next_obs, key)
-    q_next = jnp.min(spec.critic.apply(state.target_critic_params, b.next_obs, next_a), axis=0)
-    return jax.lax.stop_gradient(reward + boot * (1.0 - b.terminal.astype(jnp.float32)) * q_next)
+    q_next = jnp.min(q_values(spec, state, b.next_obs, next_a, state.target_critic_params), axis=0)
+    return jax.lax.stop_gradient(reward + boot * q_next)
+
+
+def project(spec: TD3Spec, values: jax.Array, probs: jax.Array) -> jax.Array:
+    """C51's projection of the distribution {values_j: probs_j} [..., n] onto ``spec.support``: [..., num_atoms],
+    m_i = sum_j p_j max(0, 1 - |b_j - i|), b_j = (clip(values_j, v_min, v_max) - v_min) / dz."""
+    dz = (spec.v_max - spec.v_min) / (spec.num_atoms - 1)
+    b = (jnp.clip(values, spec.v_min, spec.v_max) - spec.v_min) / dz
+    weight = jnp.maximum(0.0, 1.0 - jnp.abs(b[..., :, None] - jnp.arange(spec.num_atoms, dtype=jnp.float32)))
+    return jnp.sum(probs[..., :, None] * weight, axis=-2)
+
+
+def target_distribution(spec: TD3Spec, state: TD3State, b: Transition, key: jax.Array) -> jax.Array:
+    """The C51 target [batch, num_atoms]: the target critic (at s', a') with the lower expected value, its atoms
+    moved to R + g z (``returns``) and projected back onto z."""
+    reward, boot = returns(state, b)
+    next_a = target_action(spec, state, b.next_obs, key)
+    probs = jax.nn.softmax(spec.critic.apply(state.target_critic_params, normalise(state, b.next_obs), next_a))
+    lower = jnp.argmin(probs @ spec.support, axis=0)  # [batch]
+    p = jnp.take_along_axis(probs, lower[None, :, None], axis=0)[0]
+    return jax.lax.stop_gradient(project(spec, reward[:, None] + boot[:, None] * spec.support, p))
 
 
 def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
@@ -203,13 +296,24 @@ def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) ->
     MSE to y (``td_target``); counts the update in ``state.step``."""
     b = as_transition(batch)
     h = state.hyper
-    y = td_target(spec, state, b, key)
-
+    if spec.obs_norm:
+        state = state.replace(obs_stats=merge_stats(state.obs_stats, b.obs))
+    obs = normalise(state, b.obs)
     w = 1.0 if b.weight is None else b.weight
+    if spec.num_atoms:
+        target = target_distribution(spec, state, b, key)
+        y = target @ spec.support
 
-    def critic_loss(cp):
-        q = spec.critic.apply(cp, b.obs, b.action)  # [num_critics, batch]
-        return jnp.sum(jnp.mean(w * (q - y[None]) ** 2, axis=-1)), q
+        def critic_loss(cp):
+            logits = spec.critic.apply(cp, obs, b.action)  # [num_critics, batch, num_atoms]
+            ce = -jnp.sum(target[None] * jax.nn.log_softmax(logits, axis=-1), axis=-1)
+            return jnp.sum(jnp.mean(w * ce, axis=-1)), expected(spec, logits)
+    else:
+        y = td_target(spec, state, b, key)
+
+        def critic_loss(cp):
+            q = spec.critic.apply(cp, obs, b.action)  # [num_critics, batch]
+            return jnp.sum(jnp.mean(w * (q - y[None]) ** 2, axis=-1)), q
 
     (c_loss, q), c_grads = jax.value_and_grad(critic_loss, has_aux=True)(state.critic_params)
     critic_params, critic_opt, _ = common.apply_adam(
@@ -219,9 +323,11 @@ def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) ->
     return new, {"critic_loss": c_loss, "q_mean": jnp.mean(q[0]), "td_abs": jnp.max(jnp.abs(q - y[None]), axis=0)}
 
 
-def q1(spec: TD3Spec, critic_params: Any, obs: jax.Array, action: jax.Array) -> jax.Array:
-    """Q_1(s, a) alone: the first of the stacked critics, without computing the others."""
-    return Critic(spec.hidden, spec.layers, 1).apply(jax.tree.map(lambda p: p[:1], critic_params), obs, action)[0]
+def q1(spec: TD3Spec, state: TD3State, obs: jax.Array, action: jax.Array) -> jax.Array:
+    """Q_1(s, a) of the current critics alone: the first of the stacked critics, without computing the others."""
+    first = Critic(spec.hidden, spec.layers, 1, spec.critic_layernorm, spec.num_atoms)
+    out = first.apply(jax.tree.map(lambda p: p[:1], state.critic_params), normalise(state, obs), action)
+    return expected(spec, out)[0]
 
 
 def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, dict]:
@@ -231,14 +337,14 @@ def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, 
     h = state.hyper
 
     def actor_loss(ap):
-        a = spec.actor.apply(ap, b.obs)
-        q_pi = q1(spec, state.critic_params, b.obs, a)
+        a = policy(spec, state, ap, b.obs)
+        q_pi = q1(spec, state, b.obs, a)
         loss = -jnp.mean(q_pi) + h.action_l2 * jnp.mean(a ** 2)
         if b.demo is None:
             return loss, {}
         keep = b.demo.astype(bool)
         if spec.q_filter:  # imitate only where the demonstrated action's Q beats the policy's
-            keep &= jax.lax.stop_gradient(q1(spec, state.critic_params, b.obs, b.action) > q_pi)
+            keep &= jax.lax.stop_gradient(q1(spec, state, b.obs, b.action) > q_pi)
         n_demo = jnp.maximum(jnp.sum(b.demo.astype(jnp.float32)), 1.0)
         bc = jnp.sum(jnp.where(keep, jnp.sum((a - b.action) ** 2, axis=-1), 0.0)) / n_demo
         return loss + spec.bc_coef * bc, {"bc_loss": bc, "q_filter_kept": jnp.sum(keep) / n_demo}
@@ -316,6 +422,8 @@ def update_many(
 
 
 __all__ = [
-    "TD3Hyper", "TD3Spec", "TD3State", "Transition", "act", "actor_update", "as_transition", "critic_update",
-    "from_config", "init", "q1", "target_action", "td_target", "update", "update_block", "update_many",
+    "ObsStats", "TD3Hyper", "TD3Spec", "TD3State", "Transition", "act", "actor_update", "as_transition",
+    "critic_update", "expected", "from_config", "init", "merge_stats", "normalise", "policy", "project", "q1",
+    "q_values", "returns", "target_action", "target_distribution", "td_target", "update", "update_block",
+    "update_many",
 ]

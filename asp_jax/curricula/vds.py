@@ -33,7 +33,7 @@ class VDSConfig:
 def disagreement(spec, bob, obs: jax.Array, goals: jax.Array) -> jax.Array:
     """std over Bob's critics of Q_i(obs || g, mu(obs || g)) for each of the goals [N, goal_dim]: [N]."""
     x = jnp.concatenate([jnp.broadcast_to(obs, goals.shape[:-1] + obs.shape[-1:]), goals], -1)
-    q = spec.critic.apply(bob.critic_params, x, td3.act(spec, bob, x))  # [num_critics, N]
+    q = td3.q_values(spec, bob, x, td3.act(spec, bob, x))  # [num_critics, N]
     return jnp.std(q, axis=0)
 
 
