@@ -191,9 +191,10 @@ class TD3Config:
                                               "each critic's value is a distribution over num_atoms values evenly "
                                               "spaced in [v_min, v_max], trained by cross-entropy to the projected "
                                               "target (issue 42); 0 = the expected-value critic")
-    v_min: float = _f(-20.0, doc="the distributional critic's lowest value (sparse reward, gamma 0.95: "
-                                 "-1 / (1 - gamma))")
-    v_max: float = _f(0.0, doc="the distributional critic's highest value (sparse reward: 0)")
+    v_min: float = _f(0.0, doc="the distributional critic's lowest value")
+    v_max: float = _f(1.0, doc="the distributional critic's highest value: the sparse reward is 1 at the success "
+                               "that ends the episode, so returns lie in [0, 1]; widen it for dense rewards or "
+                               "her.terminal stored (returns up to 1 / (1 - gamma))")
     obs_norm: bool = _f(False, doc="normalise Bob's observations (with their goals) by a running mean and std kept in "
                                    "his state, merged from each minibatch, clipped to +-5 (HER baselines, FastTD3; "
                                    "issue 42)")
