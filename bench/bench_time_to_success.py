@@ -12,7 +12,8 @@ deterministic policy (§7.1). Runs (``--runs``, each in its own process, one aft
   envs in a ``DummyVecEnv``, its batch size, network and gradient steps per round of ``num_envs``
   episodes (``train_freq = (200, "step")``, ``gradient_steps = td3.train_freq x num_envs``).
 - ``asp-thesis-N``: ``configs/ur3e_sparse_her.yaml`` (Table 7.2) with N seeds in one program.
-- ``asp-fast-N``: ``configs/ur3e_sparse_her_fast.yaml`` with N seeds in one program.
+- ``asp-fast-N``: ``configs/ur3e_sparse_her_fast.yaml`` with N seeds in one program; ``asp-parallel-N``:
+  ``configs/ur3e_sparse_her_parallel.yaml`` (issue 42's winning learner options on top of it).
 
 N = 1 or 5. A run name ending ``@alt`` runs under ``--alt-python`` (another venv: e.g. jax 0.12 beside the
 pinned 0.10.2, issue 39), in the same invocation; ``asp-fast-5:td3.n_step=3,td3.batch_size=256`` runs the
@@ -59,7 +60,8 @@ EVAL_EVERY = 100
 EVAL_GOALS = 20
 THRESHOLDS = (0.5, 0.8)
 CONFIGS = {"thesis": HERE.parent / "configs" / "ur3e_sparse_her.yaml",
-           "fast": HERE.parent / "configs" / "ur3e_sparse_her_fast.yaml"}
+           "fast": HERE.parent / "configs" / "ur3e_sparse_her_fast.yaml",
+           "parallel": HERE.parent / "configs" / "ur3e_sparse_her_parallel.yaml"}
 
 
 def sb3_settings(recipe: str) -> dict:
@@ -374,7 +376,7 @@ def main(argv=None) -> None:
         seed_ok = len(parts) == 3 or (len(parts) == 4 and parts[2] == "1" and parts[3][:1] == "s"
                                       and parts[3][1:].isdigit())
         if not seed_ok or parts[0] not in ("sb3", "asp") or parts[1] not in CONFIGS or parts[2] not in ("1", "5"):
-            raise SystemExit(f"--runs {name!r}: expected sb3|asp-thesis|fast-1|5[-sK], e.g. asp-fast-5, asp-fast-1-s2")
+            raise SystemExit(f"--runs {name!r}: expected sb3|asp-thesis|fast|parallel-1|5[-sK], e.g. asp-fast-5, asp-fast-1-s2")
     info = machine_info()
     print(json.dumps(info), flush=True)
     results = []

@@ -62,3 +62,14 @@ def test_table_compare_adds_one_row_per_run_against_the_first(tmp_path):
     va, vb = (np.array(r["at"][300]["values"]) for r in rows)
     assert cells[0] == "b" and cells[1] == f"{np.mean(vb) - np.mean(va):+.2f}"
     assert cells[2] == f"{stats.permutation_p(vb, va):.3f}" and cells[4] == f"{stats.prob_improvement(vb, va):.2f}"
+
+
+def test_permutation_p_beyond_the_exact_limit_is_a_seeded_monte_carlo_test():
+    """15 against 15 seeds (155 million splits) take 10,000 random splits: separated samples give p near its
+    floor 1 / 10,001, equal ones p near 1, and the same call gives the same p."""
+    rng = np.random.default_rng(0)
+    a, b = rng.normal(0, 1, 15), rng.normal(3, 1, 15)
+    p = stats.permutation_p(a, b)
+    assert p < 1e-3 and p == stats.permutation_p(a, b)
+    assert stats.permutation_p(a, a.copy()) > 0.9
+    assert 0.05 < stats.permutation_p(a, rng.normal(0, 1, 15)) <= 1.0

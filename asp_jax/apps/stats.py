@@ -3,13 +3,15 @@
 With 5 seeds per row a percentile bootstrap undercovers, so intervals are BCa bootstrap 95 % CIs of the
 mean over seeds (``scipy.stats.bootstrap``, 10,000 resamples, a fixed seed); comparisons are exact
 permutation tests of the difference of means (``scipy.stats.permutation_test`` over every split of the
-pooled seeds: 252 for 5 against 5), with the probability of improvement P(X > Y) + P(X = Y) / 2 over seed
+pooled seeds: 252 for 5 against 5; a Monte Carlo test of 10,000 random splits beyond 100,000 splits), with the probability of improvement P(X > Y) + P(X = Y) / 2 over seed
 pairs (Agarwal et al. 2021) and Holm's step-down correction over the comparisons of one table. The
 interquartile mean is ``scipy.stats.trim_mean(x, 0.25)``. The std convention everywhere is the population
 std over seeds (``ddof = 0``), as the tables before this module.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from scipy import stats as sps
@@ -48,18 +50,23 @@ def bootstrap_ci(x, level: float = LEVEL, seed: int = 0) -> tuple[float, float]:
     return float(lo), float(hi)
 
 
+MAX_EXACT = 100_000  # splits; beyond, a Monte Carlo test of RESAMPLES random splits (15 vs 15: 155 million)
+
+
 def permutation_p(x, y, alternative: str = "two-sided") -> float:
-    """Exact permutation test of mean(x) - mean(y) over every split of the pooled values: two-sided, or
-    one-sided, ``greater`` (H1: x above y; the share of splits whose difference is at least the observed)
-    or ``less`` (H1: x below y)."""
+    """Permutation test of mean(x) - mean(y) over every split of the pooled values (exact up to
+    ``MAX_EXACT`` splits, else ``RESAMPLES`` random splits with a fixed seed): two-sided, or one-sided,
+    ``greater`` (H1: x above y; the share of splits whose difference is at least the observed) or ``less``
+    (H1: x below y)."""
     if alternative not in ALTERNATIVES:
         raise ValueError(f"alternative must be one of {ALTERNATIVES}, got {alternative!r}")
     x, y = finite(x), finite(y)
     if len(x) < 2 or len(y) < 2:
         return float("nan")
+    exact = math.comb(len(x) + len(y), len(x)) <= MAX_EXACT
     res = sps.permutation_test((x, y), lambda a, b, axis=-1: np.mean(a, axis=axis) - np.mean(b, axis=axis),
-                               permutation_type="independent", alternative=alternative, n_resamples=np.inf,
-                               vectorized=True)
+                               permutation_type="independent", alternative=alternative,
+                               n_resamples=np.inf if exact else RESAMPLES, random_state=0, vectorized=True)
     return float(min(1.0, res.pvalue))
 
 
