@@ -376,7 +376,8 @@ def main(argv=None) -> None:
         seed_ok = len(parts) == 3 or (len(parts) == 4 and parts[2] == "1" and parts[3][:1] == "s"
                                       and parts[3][1:].isdigit())
         if not seed_ok or parts[0] not in ("sb3", "asp") or parts[1] not in CONFIGS or parts[2] not in ("1", "5"):
-            raise SystemExit(f"--runs {name!r}: expected sb3|asp-thesis|fast|parallel-1|5[-sK], e.g. asp-fast-5, asp-fast-1-s2")
+            raise SystemExit(f"--runs {name!r}: expected sb3|asp-thesis|fast|parallel-1|5[-sK], "
+                             "e.g. asp-fast-5, asp-fast-1-s2")
     info = machine_info()
     print(json.dumps(info), flush=True)
     results = []

@@ -137,7 +137,7 @@ def test_every_committed_run_config_migrates_with_its_values():
     """docs/data's configs were written before teachers had sections (issue 38): each loads through the
     migration, and every flat key of the chosen teacher (or of HER where Bob's minibatches are relabelled)
     holds its old value at its new place."""
-    files = sorted((REPO / "docs" / "data").glob("**/*.yaml"))
+    files = sorted(f for f in (REPO / "docs" / "data").glob("**/*.yaml") if f.name != "space.yaml")  # sweeps' spaces
     assert len(files) > 40
     moved = 0
     for f in files:

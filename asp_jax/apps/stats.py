@@ -3,7 +3,8 @@
 With 5 seeds per row a percentile bootstrap undercovers, so intervals are BCa bootstrap 95 % CIs of the
 mean over seeds (``scipy.stats.bootstrap``, 10,000 resamples, a fixed seed); comparisons are exact
 permutation tests of the difference of means (``scipy.stats.permutation_test`` over every split of the
-pooled seeds: 252 for 5 against 5; a Monte Carlo test of 10,000 random splits beyond 100,000 splits), with the probability of improvement P(X > Y) + P(X = Y) / 2 over seed
+pooled seeds: 252 for 5 against 5; a Monte Carlo test of 10,000 random splits beyond 100,000 splits), with
+the probability of improvement P(X > Y) + P(X = Y) / 2 over seed
 pairs (Agarwal et al. 2021) and Holm's step-down correction over the comparisons of one table. The
 interquartile mean is ``scipy.stats.trim_mean(x, 0.25)``. The std convention everywhere is the population
 std over seeds (``ddof = 0``), as the tables before this module.
