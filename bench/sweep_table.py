@@ -53,10 +53,10 @@ def trials(sweep: Path, base: dict) -> list[dict]:
                 curves.setdefault(int(m["seed"]), {})[int(m["episode"])] = (float(m["eval_success"]),
                                                                           float(m["wall_time"]))
         walls = sorted({w for c in curves.values() for _, w in c.values()})
-        t = float(r["time_to_target_s"])
+        t, ep = float(r["time_to_target_s"]), float(r["episodes_to_target"])
         out.append({"sweep": sweep.name, "group": g, "options": options(td3, base), "curves": curves,
                     "time_s": None if math.isnan(t) else t,
-                    "episode": None if math.isnan(float(r["episodes_to_target"])) else int(float(r["episodes_to_target"])),
+                    "episode": None if math.isnan(ep) else int(ep),
                     "last": min(max(c) for c in curves.values()),
                     "per_100": statistics.median(np.diff(walls)) if len(walls) > 1 else float("nan")})
     return out
