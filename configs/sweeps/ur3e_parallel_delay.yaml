@@ -3,5 +3,8 @@
 # JAX_COMPILATION_CACHE_DIR=$(mktemp -d) asp-jax sweep configs/ur3e_sparse_her_fast.yaml \
 #   --space configs/sweeps/ur3e_parallel_delay.yaml --seeds-per-trial 5 --objective time --target 0.8 \
 #   --stop-at-target --budget-s 330 --set train.seed=0 --out docs/data/sweeps/ur3e_parallel_delay_s0
+# Trials 0 and 1 ran first (docs/data/sweeps/ur3e_parallel_delay_s{0,5,10}); trial 2 then ran alone at the
+# same seed bases (docs/data/sweeps/ur3e_parallel_delay_b_s{0,5,10}).
 - {td3.policy_delay: 1}   # the actor every update (DDPG's rate, with TD3's twin critics and smoothing)
 - {td3.policy_delay: 5}   # every fifth (50 updates per episode stay whole blocks)
+- {td3.policy_delay: 1, td3.obs_norm: true, td3.n_step: 3}   # delay 1 on top of the winner (a second pass)
