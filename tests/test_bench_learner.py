@@ -31,12 +31,17 @@ def test_update_flops_by_hand():
     assert b.update_flops(19, 5, 256, 2, 64, 2) == pytest.approx(105.8e6, rel=1e-3)
 
 
-def test_quick_update_phase_rows(tmp_path):
-    out = tmp_path / "learner.json"
-    r = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--part", "updates", "--json", str(out)],
+def _quick(tmp_path, part: str) -> list[dict]:
+    """The rows of ``bench_learner.py --quick --part PART``, run as a user would."""
+    out = tmp_path / f"{part}.json"
+    r = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--part", part, "--json", str(out)],
                        capture_output=True, text=True, cwd=ROOT, timeout=HANG_GUARD_S)
     assert r.returncode == 0, r.stderr[-2000:]
-    rows = json.loads(out.read_text())["updates"]
+    return json.loads(out.read_text())[part]
+
+
+def test_quick_update_phase_rows(tmp_path):
+    rows = _quick(tmp_path, "updates")
     assert [(x["kind"], x["loop"]) for x in rows] == [("bare", "update_many"), ("program", "block"),
                                                      ("program", "general")]
     for x in rows:
@@ -60,9 +65,5 @@ def test_update_cost_counts_the_matmuls_and_the_options():
 
 
 def test_quick_options_rows(tmp_path):
-    out = tmp_path / "options.json"
-    r = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--part", "options", "--json", str(out)],
-                       capture_output=True, text=True, cwd=ROOT, timeout=HANG_GUARD_S)
-    assert r.returncode == 0, r.stderr[-2000:]
-    rows = json.loads(out.read_text())["options"]
+    rows = _quick(tmp_path, "options")
     assert len(rows) == 1 and rows[0]["options"] == {} and rows[0]["updates_per_s"] > 0 and rows[0]["gflops"] > 0
