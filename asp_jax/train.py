@@ -20,6 +20,7 @@ import contextlib
 import dataclasses
 import math
 import platform
+import sys
 import time
 from datetime import datetime
 from importlib import metadata
@@ -312,7 +313,7 @@ class ProgressBar:
 
     def __init__(self):
         self.bar = None
-        self.tty = __import__("sys").stdout.isatty()
+        self.tty = sys.stdout.isatty()
         self.enabled = is_main_process()
 
     @contextlib.contextmanager

@@ -292,8 +292,9 @@ def target_distribution(spec: TD3Spec, state: TD3State, b: Transition, key: jax.
 
 
 def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
-    """The critic half of one TD3 update (Algorithm 5 lines 12-15): one Adam step on the twin critics'
-    MSE to y (``td_target``); counts the update in ``state.step``."""
+    """The critic half of one TD3 update (Algorithm 5 lines 12-15): one Adam step on the twin critics' MSE
+    to y (``td_target``), or with a C51 critic their cross-entropy to ``target_distribution``; merges the
+    minibatch into ``obs_stats`` first (``obs_norm``); counts the update in ``state.step``."""
     b = as_transition(batch)
     h = state.hyper
     if spec.obs_norm:
@@ -301,19 +302,18 @@ def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) ->
     obs = normalise(state, b.obs)
     w = 1.0 if b.weight is None else b.weight
     if spec.num_atoms:
-        target = target_distribution(spec, state, b, key)
+        target = target_distribution(spec, state, b, key)  # [batch, num_atoms]
         y = target @ spec.support
-
-        def critic_loss(cp):
-            logits = spec.critic.apply(cp, obs, b.action)  # [num_critics, batch, num_atoms]
-            ce = -jnp.sum(target[None] * jax.nn.log_softmax(logits, axis=-1), axis=-1)
-            return jnp.sum(jnp.mean(w * ce, axis=-1)), expected(spec, logits)
     else:
         y = td_target(spec, state, b, key)
 
-        def critic_loss(cp):
-            q = spec.critic.apply(cp, obs, b.action)  # [num_critics, batch]
-            return jnp.sum(jnp.mean(w * (q - y[None]) ** 2, axis=-1)), q
+    def critic_loss(cp):
+        out = spec.critic.apply(cp, obs, b.action)  # [num_critics, batch(, num_atoms)]
+        if spec.num_atoms:
+            per_row = -jnp.sum(target[None] * jax.nn.log_softmax(out, axis=-1), axis=-1)
+        else:
+            per_row = (out - y[None]) ** 2
+        return jnp.sum(jnp.mean(w * per_row, axis=-1)), expected(spec, out)
 
     (c_loss, q), c_grads = jax.value_and_grad(critic_loss, has_aux=True)(state.critic_params)
     critic_params, critic_opt, _ = common.apply_adam(

@@ -4,10 +4,10 @@ With 5 seeds per row a percentile bootstrap undercovers, so intervals are BCa bo
 mean over seeds (``scipy.stats.bootstrap``, 10,000 resamples, a fixed seed); comparisons are exact
 permutation tests of the difference of means (``scipy.stats.permutation_test`` over every split of the
 pooled seeds: 252 for 5 against 5; a Monte Carlo test of 10,000 random splits beyond 100,000 splits), with
-the probability of improvement P(X > Y) + P(X = Y) / 2 over seed
-pairs (Agarwal et al. 2021) and Holm's step-down correction over the comparisons of one table. The
-interquartile mean is ``scipy.stats.trim_mean(x, 0.25)``. The std convention everywhere is the population
-std over seeds (``ddof = 0``), as the tables before this module.
+the probability of improvement P(X > Y) + P(X = Y) / 2 over seed pairs (Agarwal et al. 2021) and Holm's
+step-down correction over the comparisons of one table. The interquartile mean is
+``scipy.stats.trim_mean(x, 0.25)``. The std convention everywhere is the population std over seeds
+(``ddof = 0``), as the tables before this module.
 """
 
 from __future__ import annotations
@@ -104,7 +104,7 @@ def summary(x) -> dict:
 
 def compare(pairs: list[tuple[str, np.ndarray, str, np.ndarray]], alpha: float = 0.05,
             alternative: str = "two-sided") -> list[dict]:
-    """Each ``(label_a, a, label_b, b)``: the difference of means, the exact permutation p (two-sided, or
+    """Each ``(label_a, a, label_b, b)``: the difference of means, the permutation p (``permutation_p``: two-sided, or
     one-sided: ``greater``, H1 a above b; ``less``, H1 a below b), its Holm-adjusted p over all the pairs
     given, P(A > B), and a verdict: "A above B" / "A below B" where the adjusted p is below ``alpha``, else
     "within noise"."""
