@@ -139,9 +139,10 @@ class EnvConfig:
             "eval_success_hard/easy)",
     )
     physics: str = _f(
-        "fast", choices=("mjx", "fast"),
+        "fast", choices=("mjx", "fast", "chain"),
         doc="ur3e: fast = 9 of 10 substeps by a chain solver equal to MJX's step to float32 (2-3x faster on CPU); "
-            "mjx = every physics step by MJX",
+            "chain = all 10 by it and no MJX in the program (the same to float32; compiles ~2x faster, but the "
+            "env state holds only qpos, qvel, ctrl and positions); mjx = every physics step by MJX",
     )
 
 

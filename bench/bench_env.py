@@ -10,14 +10,15 @@ same B × T·10 physics steps with the same kind of PD targets through ``mujoco.
 fusion emitters on (per-program ``compiler_options``), the ~100x regression ``asp_jax._runtime`` avoids.
 
 ``--physics`` picks the env's physics (``UR3e(physics=...)``): ``fast`` (default: 9 of the 10 substeps by
-the env's scalar ``ChainDynamics``, the last by ``mjx.step``) and/or ``mjx`` (all 10 by ``mjx.step``).
-``--check`` first runs both side by side from the same states and actions and prints the largest
+the env's scalar ``ChainDynamics``, the last by ``mjx.step``), ``chain`` (all 10 by ``ChainDynamics``, no MJX)
+and/or ``mjx`` (all 10 by ``mjx.step``); ``both`` means all three.
+``--check`` first runs fast and chain beside mjx from the same states and actions and prints the largest
 differences. ``--devices N`` exposes N host devices to XLA (set before jax starts) and shards the batch
 over them (``shard_batch`` below); B must be a multiple of N.
 
-    python bench/bench_env.py --quick          # ~1-2 min: B = 64, 1024, fast and mjx physics, + --check
+    python bench/bench_env.py --quick          # ~1-2 min: B = 64, 1024, every physics, + --check
     python bench/bench_env.py --quick --emitters both   # + emitters on at B = 64
-    python bench/bench_env.py                  # B = 1 ... 2048, fast and mjx physics
+    python bench/bench_env.py                  # B = 1 ... 2048, every physics
     python bench/bench_env.py --quick --devices 2      # batch sharded over 2 host devices
     python bench/bench_env.py --batch --reach 2000   # only the goal-space reachability check (IK)
     python bench/bench_env.py --batch 64 1024 --box  # + the box task's wall check (issue 40 (a)), its cost
@@ -204,7 +205,7 @@ def bench_c(mj: mujoco.MjModel, B: int, T: int, min_time: float, nthread: int) -
 
 
 def check_equivalence(B: int = 64, T: int = 50) -> dict:
-    """``physics="fast"`` vs ``"mjx"``: same random inits, goals and actions; largest differences."""
+    """``physics="fast"`` and ``"chain"`` vs ``"mjx"``: same random inits, goals and actions; largest differences."""
     envs = {p: UR3e(reward="dense", init="random", physics=p) for p in PHYSICS}
     keys = jax.random.split(jax.random.PRNGKey(3), B)
     actions = _actions(jax.random.PRNGKey(4), T, B)
@@ -221,13 +222,16 @@ def check_equivalence(B: int = 64, T: int = 50) -> dict:
 
         return jax.jit(run)(keys, actions)
 
-    (of, rf, sf, tf), (om, rm, sm, tm) = roll(envs["fast"]), roll(envs["mjx"])
+    om, rm, sm, tm = roll(envs["mjx"])
     d = lambda a, b: float(jnp.max(jnp.abs(a - b)))  # noqa: E731
-    return {"B": B, "T": T, "max_obs_qpos_rad": d(of[..., :6], om[..., :6]),
-            "max_obs_qvel_rad_s": d(of[..., 6:12], om[..., 6:12]), "max_obs_gripper": d(of[..., 12], om[..., 12]),
-            "max_obs_ee_m": d(of[..., 13:], om[..., 13:]), "max_reward": d(rf, rm),
-            "max_site_xpos_m": d(sf, sm), "max_time_s": d(tf, tm),
-            "max_abs_qvel_rad_s": float(jnp.max(jnp.abs(om[..., 6:12])))}
+    out = {"B": B, "T": T, "max_abs_qvel_rad_s": float(jnp.max(jnp.abs(om[..., 6:12])))}
+    for p in ("fast", "chain"):
+        of, rf, sf, tf = roll(envs[p])
+        out[p] = {"max_obs_qpos_rad": d(of[..., :6], om[..., :6]),
+                  "max_obs_qvel_rad_s": d(of[..., 6:12], om[..., 6:12]), "max_obs_gripper": d(of[..., 12], om[..., 12]),
+                  "max_obs_ee_m": d(of[..., 13:], om[..., 13:]),
+                  "max_reward": d(rf, rm), "max_site_xpos_m": d(sf, sm), "max_time_s": d(tf, tm)}
+    return out
 
 
 def reachability(mj: mujoco.MjModel, n: int) -> dict:
@@ -255,7 +259,7 @@ def main(argv=None) -> None:
                    help="also check N goals per sampler for reachability by IK (MuJoCo C)")
     p.add_argument("--physics", choices=(*PHYSICS, "both"), default="both", help="env physics to time")
     p.add_argument("--devices", type=int, default=1, help="host devices to shard the batch over (XLA_FLAGS)")
-    p.add_argument("--check", action="store_true", help="compare fast vs mjx physics first (on with --quick)")
+    p.add_argument("--check", action="store_true", help="compare fast and chain vs mjx physics first (on with --quick)")
     p.add_argument("--box", action="store_true",
                    help="also time each physics with the box's wall check (hard_region=box, issue 40 (a))")
     p.add_argument("--json", help="also write the results here")
@@ -279,7 +283,7 @@ def main(argv=None) -> None:
     check = None
     if (args.check or args.quick) and batches:
         check = check_equivalence()
-        print("fast vs mjx physics (same inits/actions):", json.dumps(check), flush=True)
+        print("fast and chain vs mjx physics (same inits/actions):", json.dumps(check), flush=True)
     rows = []
     print(f"{'B':>5} {'physics':>11} {'emitters':>8} {'compile s':>9} {'MJX env st/s':>13} {'MJX phys st/s':>14} "
           f"{'C phys st/s':>12} {'ratio':>6}")
@@ -290,7 +294,7 @@ def main(argv=None) -> None:
         c = bench_c(mj, B, args.steps, args.min_time, args.threads)
         for (ph, region), env in envs.items():
             for em in modes:
-                if em is True and (ph == "fast" or region != "none" or (args.quick and B != batches[0])):
+                if em is True and (ph != "mjx" or region != "none" or (args.quick and B != batches[0])):
                     continue
                 steps = args.steps if em is not True else 1  # emitters on is ~100x slower: keep it short
                 r = bench_mjx(env, B, steps, args.min_time, em, args.devices)

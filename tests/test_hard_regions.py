@@ -128,13 +128,15 @@ def test_box_evaluation_goals_are_reachable_without_touching_a_wall():
         assert dist < 0.005 and not task.links_hit_walls(_chain(mj, d, q)), (i, x, dist)
 
 
-def test_a_wall_ends_the_episode_in_mjx_and_in_the_gymnasium_twin():
-    """From a configuration with the gripper in a wall, one step (no move) collides in both simulators: the
-    episode ends as a failure. Without the box, or reaching into it, nothing collides."""
+@pytest.mark.parametrize("physics", ["fast", "chain"])
+def test_a_wall_ends_the_episode_in_mjx_and_in_the_gymnasium_twin(physics):
+    """From a configuration with the gripper in a wall, one step (no move) collides in both simulators (and
+    with either physics that has the chain's positions: MJX's, or the chain's own kinematics): the episode
+    ends as a failure. Without the box, or reaching into it, nothing collides."""
     goal = task.evaluation_goals(5, "box")[0]
     mj = load_mj_model()
     assert task.links_hit_walls(_chain(mj, mujoco.MjData(mj), THROUGH_WALL))
-    box, plain = UR3e(hard_region="box"), UR3e()
+    box, plain = UR3e(hard_region="box", physics=physics), UR3e(physics=physics)
     reset, step = jax.jit(box.reset), jax.jit(box.step)  # one compile each: eager MJX takes minutes
     key, zero = jax.random.PRNGKey(0), jnp.zeros(5)
     s0 = reset(key, jnp.asarray(THROUGH_WALL), jnp.asarray(goal))
@@ -145,6 +147,8 @@ def test_a_wall_ends_the_episode_in_mjx_and_in_the_gymnasium_twin():
     assert not bool(s1.info["success"]) and float(s1.reward) == 0.0
     s1 = step(reset(key, jnp.asarray(FREE_INSIDE), jnp.asarray(goal)), zero)
     assert not bool(s1.info["collision"]) and float(s1.done) == float(s1.info["success"])
+    if physics == "chain":
+        return
     gym_env = gymnasium.make("asp_jax/UR3eBox-v0").unwrapped
     gym_env.reset(seed=0, options={"init": THROUGH_WALL, "goal": goal})
     _, reward, terminated, _, info = gym_env.step(np.zeros(5, np.float32))

@@ -476,3 +476,17 @@ def test_bob_options_of_issue_42_train_and_resume_exactly(tmp_path):
     rows = read_metrics(tmp_path / "full")
     assert len(rows) == 2 and all(np.isfinite(float(r["td3_critic_loss"])) for r in rows)
     assert _strip_wall(read_metrics(tmp_path / "cut")) == _strip_wall(rows)
+
+
+def test_the_ur3e_trains_with_the_chain_physics(tmp_path):
+    """``env.physics: chain`` (the UR3e program without MJX, issue 39) trains under HER for two chunks, with
+    finite losses and an evaluation success in [0, 1]."""
+    cfg = C.from_dict({"name": "ur3e_chain", "env": {"name": "ur3e", "init": "random", "physics": "chain"},
+                       "td3": {"hidden": 16, "max_steps": 10, "batch_size": 16, "buffer_size": 500, "train_freq": 2,
+                               "train_freq_unit": "episode"},
+                       "curriculum": {"name": "her"},
+                       "train": {"episodes": 8, "num_envs": 2, "eval_every": 4, "eval_goals": 2, "seeds": 1}})
+    train.run(cfg, tmp_path / "r", progress_fn=None)
+    rows = read_metrics(tmp_path / "r")
+    assert [int(r["episode"]) for r in rows] == [4, 8]
+    assert all(np.isfinite(float(r["td3_critic_loss"])) and 0.0 <= float(r["eval_success"]) <= 1.0 for r in rows)

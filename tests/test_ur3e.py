@@ -11,7 +11,7 @@ import pytest
 
 import asp_jax  # noqa: F401  (XLA flags before jax initialises)
 from asp_jax.envs import make
-from asp_jax.envs.ur3e import UR3e, load_mj_model, task
+from asp_jax.envs.ur3e import ChainState, UR3e, load_mj_model, task
 from tests._ik import ik_distance
 
 D1, A2, A3, D4, D5, D6 = 0.15185, 0.24355, 0.2132, 0.13105, 0.08535, 0.0921
@@ -320,27 +320,41 @@ def test_pd_tracks_3deg_step_within_one_period(mj, env, fns):
     assert float(s.obs[1]) == pytest.approx(step, rel=0.05)
 
 
-def test_fast_physics_matches_mjx(env, fns):
-    """``physics="fast"`` (9 substeps by ChainDynamics) vs ``"mjx"`` (all by mjx.step): same batched rollout
-    (8 random inits, 20 decisions of random actions, every other one saturating, so torque limits bind).
-    Measured max |diff| (CPU, float32): qpos 1.4e-6 rad, qvel 1.4e-5 rad/s, ee 5.1e-7 m, reward 2.7e-7.
-    Tolerances: qpos 2e-5 rad, qvel 2e-4 rad/s, ee 5e-6 m, reward 5e-6."""
+@pytest.mark.parametrize("physics", ["fast", "chain"])
+def test_fast_and_chain_physics_match_mjx(env, fns, physics):
+    """``physics="fast"`` (9 substeps by ChainDynamics) and ``"chain"`` (all 10, with the body and site
+    positions from its kinematics) vs ``"mjx"`` (all by mjx.step): same batched rollout (8 random inits, 20
+    decisions of random actions, every other one saturating, so torque limits bind). Measured max |diff|
+    (CPU, float32), fast: qpos 1.4e-6 rad, qvel 1.4e-5 rad/s, ee 5.1e-7 m, reward 2.7e-7; chain: the same
+    order. Tolerances: qpos 2e-5 rad, qvel 2e-4 rad/s, ee 5e-6 m, reward 5e-6 (and for chain the positions the
+    box's collision check reads, ``xpos`` and ``site_xpos``, 5e-6 m)."""
     B, T = 8, 20
     keys = jax.random.split(jax.random.PRNGKey(11), B)
     acts = jax.random.uniform(jax.random.PRNGKey(12), (T, B, 5), minval=-1.0, maxval=1.0)
     acts = acts.at[::2].set(2.0 * jnp.sign(acts[::2]))
     assert env.physics == "fast"
+    if physics == "fast":
+        reset, step = fns["vreset"], fns["vstep"]
+    else:
+        chain = UR3e(reward="dense", physics="chain")
+        reset, step = jax.jit(jax.vmap(chain.reset)), jax.jit(jax.vmap(chain.step))
     mjx_step = jax.jit(jax.vmap(UR3e(reward="dense", physics="mjx").step))
-    s_fast = s_mjx = fns["vreset"](keys, jax.vmap(env.sample_init)(keys), jax.vmap(env.sample_goal)(keys))
+    s0 = fns["vreset"](keys, jax.vmap(env.sample_init)(keys), jax.vmap(env.sample_goal)(keys))
+    s, s_mjx = reset(keys, jax.vmap(env.sample_init)(keys), jax.vmap(env.sample_goal)(keys)), s0
     max_qvel = 0.0
-    for t in range(T):
-        s_fast, s_mjx = fns["vstep"](s_fast, acts[t]), mjx_step(s_mjx, acts[t])
+    for t in range(T + 1):
         for sl, tol in ((task.OBS_QPOS, 2e-5), (task.OBS_QVEL, 2e-4), (task.OBS_EE, 5e-6)):
-            np.testing.assert_allclose(s_fast.obs[:, sl], s_mjx.obs[:, sl], rtol=0, atol=tol, err_msg=f"t={t}")
-        np.testing.assert_allclose(s_fast.reward, s_mjx.reward, rtol=0, atol=5e-6)
-        np.testing.assert_array_equal(s_fast.done, s_mjx.done)
+            np.testing.assert_allclose(s.obs[:, sl], s_mjx.obs[:, sl], rtol=0, atol=tol, err_msg=f"t={t}")
+        for name in ("xpos", "site_xpos"):
+            np.testing.assert_allclose(getattr(s.pipeline_state, name), getattr(s_mjx.pipeline_state, name),
+                                       rtol=0, atol=5e-6, err_msg=f"{name}, t={t}")
+        np.testing.assert_allclose(s.reward, s_mjx.reward, rtol=0, atol=5e-6)
+        np.testing.assert_array_equal(s.done, s_mjx.done)
         max_qvel = max(max_qvel, float(jnp.max(jnp.abs(s_mjx.obs[:, task.OBS_QVEL]))))
+        if t < T:
+            s, s_mjx = step(s, acts[t]), mjx_step(s_mjx, acts[t])
     assert max_qvel > 0.3  # the arm really moves
+    assert isinstance(s.pipeline_state, ChainState) == (physics == "chain")
 
 
 def test_fast_substep_computes_each_joint_cosine_once(env):

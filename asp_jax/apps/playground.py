@@ -7,10 +7,11 @@ Optional: needs ``pip install playground`` (0.2.0 installs beside this package's
 mujoco / mujoco-mjx 3.17.0 and brax 0.14.2 without changing them; it adds warp-lang and ml-collections).
 
 Playground's ``State(data, obs, reward, done, metrics, info)`` holds the env's ``pipeline_state`` as
-``data`` (``None`` for the point mass); ``obs`` is ``observation || desired goal`` (the goal is drawn at
-reset from the env's goal sampler), Bob's input, so a Playground trainer learns the goal-conditioned
-policy. ``info`` keeps the env's ``goal``, ``achieved``, ``success`` and ``nan``, and ``step`` keeps the
-entries Playground's wrappers add to ``info`` and ``metrics``; actions are in policy units [-1, 1].
+``data`` (``None`` for the point mass, a ``ChainState`` with the UR3e's ``physics="chain"``); ``obs`` is
+``observation || desired goal`` (the goal is drawn at reset from the env's goal sampler), Bob's input, so
+a Playground trainer learns the goal-conditioned policy. ``info`` keeps the env's ``goal``, ``achieved``,
+``success`` and ``nan``, and ``step`` keeps the entries Playground's wrappers add to ``info`` and
+``metrics``; actions are in policy units [-1, 1].
 ``mj_model`` / ``mjx_model`` (used by Playground only for rendering and domain randomisation) are the
 env's own and missing where it has none.
 """

@@ -1,5 +1,5 @@
 """MuJoCo's ``implicitfast`` step for a chain of servo-driven joints, as scalar JAX arithmetic (the UR3e
-env's ``physics="fast"``, ``asp_jax.envs.ur3e.env``).
+env's ``physics="fast"`` and ``"chain"``, ``asp_jax.envs.ur3e.env``).
 
 :class:`ChainDynamics` computes one physics step of ``models/ur3e.xml`` as MJX computes it (forward
 kinematics, composite mass matrix, Newton-Euler bias forces, clamped servo forces, an unrolled Cholesky
@@ -163,6 +163,8 @@ class ChainDynamics:
         self.mass = [float(x) for x in mj.body_mass]
         self.inertia = [_const_vec(x) for x in mj.body_inertia]
         self.qpos0 = [float(x) for x in mj.qpos0]
+        self.site_body = [int(b) for b in mj.site_bodyid]
+        self.site_pos = [_const_vec(p) for p in mj.site_pos]
         # ancestors (dofs acting on each body)
         self.chain = []
         for b in range(mj.nbody):
@@ -348,6 +350,13 @@ class ChainDynamics:
         for i in reversed(range(nv)):
             x[i] = _sub(y[i], _sum(_mul(L[k][i], x[k]) for k in range(i + 1, nv))) / L[i][i]
         return x
+
+    def positions(self, q):
+        """MuJoCo's ``xpos`` [nbody, 3] (body frame origins) and ``site_xpos`` [nsite, 3] at ``q`` (a tuple)."""
+        R, p = self._frames(q)[:2]
+        sites = [_vadd(p[b], _mv(R[b], pos)) for b, pos in zip(self.site_body, self.site_pos)]
+        as_array = lambda points: jnp.stack([jnp.stack([jnp.asarray(x, jnp.float32) for x in pt]) for pt in points])
+        return as_array(p), as_array(sites)
 
     def step(self, q, v, ctrl):
         a = self.accel(q, v, ctrl)

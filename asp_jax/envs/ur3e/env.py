@@ -9,11 +9,15 @@ Physics (``physics=``): ``"fast"`` (default) runs the first 9 of the 10 substeps
 :class:`~asp_jax.envs.ur3e.chain.ChainDynamics` (MuJoCo's ``implicitfast`` step for this model as scalar
 JAX arithmetic, ~5x cheaper than ``mjx.step`` on CPU under ``vmap``) and the 10th with ``mjx.step``, so
 ``pipeline_state`` is a complete MJX/Brax state exactly as before; ``"mjx"`` runs all 10 with
-``mjx.step`` (Brax's ``pipeline_step``). The two agree to float32 rounding (50 decisions, 64 envs:
-|Δqpos| ≤ 2e-6 rad, |Δee| ≤ 7e-7 m; ``bench/bench_env.py --check``; ``tests/test_ur3e.py`` checks a
-shorter batched rollout). ``ChainDynamics`` refuses models outside its assumptions (one hinge/slide joint
-per body, servo actuators, no contacts/limits/tendons, gravity off or fully gravcomp'ed; ``chain.py``).
-Both also match MuJoCo C's ``mj_step`` (``asp_jax.apps.gym``, ``tests/test_gym.py``) because the model clamps
+``mjx.step`` (Brax's ``pipeline_step``); ``"chain"`` (issue 39) runs all 10 with ``ChainDynamics`` and
+keeps a ``ChainState`` (qpos, qvel, ctrl, time, and the body and site positions the task reads, from the
+chain's kinematics at the last substep's start, where ``mjx.step`` leaves them): no MJX code is in the
+program, so the UR3e's rollouts and evaluation compile ~3x faster (bench/README.md, "Compile time").
+The three agree to float32 rounding (50 decisions, 64 envs: |Δqpos| ≤ 3e-6 rad, |Δee| ≤ 8e-7 m against
+``mjx``; ``bench/bench_env.py --check``; ``tests/test_ur3e.py`` checks a shorter batched rollout).
+``ChainDynamics`` refuses models outside its assumptions (one hinge/slide joint per body, servo actuators,
+no contacts/limits/tendons, gravity off or fully gravcomp'ed; ``chain.py``).
+All match MuJoCo C's ``mj_step`` (``asp_jax.apps.gym``, ``tests/test_gym.py``) because the model clamps
 torques with the joints' ``actuatorfrcrange``, which C and MJX treat alike, not with actuator
 ``forcerange`` (see ``models/ur3e.xml``).
 
@@ -51,12 +55,25 @@ import mujoco
 from brax.envs import register_environment
 from brax.envs.base import PipelineEnv
 from brax.io import mjcf
+from flax import struct
 
 from asp_jax.envs.base import SUBSPACE_COLUMNS, GoalSizes, State, sanitize_action, subspace_success
 from asp_jax.envs.ur3e import task
 from asp_jax.envs.ur3e.chain import ChainDynamics
 
-PHYSICS = ("fast", "mjx")
+PHYSICS = ("fast", "mjx", "chain")
+
+
+@struct.dataclass
+class ChainState:
+    """The pipeline state of ``physics="chain"``: the fields of MJX's ``Data`` that the task reads, no others."""
+
+    qpos: jax.Array  # [nq]
+    qvel: jax.Array  # [nv]
+    ctrl: jax.Array  # [nu]
+    time: jax.Array  # []
+    xpos: jax.Array  # [nbody, 3] body frame origins, at the last substep's start (as mjx.step leaves them)
+    site_xpos: jax.Array  # [nsite, 3]
 
 
 def load_mj_model(path=None) -> mujoco.MjModel:
@@ -99,7 +116,7 @@ class UR3e(GoalSizes, PipelineEnv):
         self._chain_bodies = jnp.array([mj.body(n).id for n in task.CHAIN_BODIES])
         self._chain_sites = jnp.array([mj.site(n).id for n in task.CHAIN_SITES])
         self.mj_model = mj
-        self._chain = ChainDynamics(mj) if physics == "fast" else None
+        self._chain = ChainDynamics(mj) if physics != "mjx" else None
         with warnings.catch_warnings():  # brax's "Brax System ... not actively being maintained": we use MJX
             warnings.filterwarnings("ignore", message="Brax System", category=UserWarning)
             sys_ = mjcf.load_model(mj)
@@ -121,7 +138,11 @@ class UR3e(GoalSizes, PipelineEnv):
         # Non-finite init entries go to home; the rest is clipped to the ranges.
         init = task.clip_init(jnp.where(jnp.isfinite(init), init, 0.0))
         q = jnp.zeros(self.sys.nq, jnp.float32).at[:5].set(init)
-        ps = self.pipeline_init(q, jnp.zeros(self.sys.nv, jnp.float32), ctrl=q)
+        if self.physics == "chain":
+            xpos, site_xpos = self._chain.positions(tuple(q[i] for i in range(self.sys.nq)))
+            ps = ChainState(q, jnp.zeros(self.sys.nv, jnp.float32), q, jnp.float32(0.0), xpos, site_xpos)
+        else:
+            ps = self.pipeline_init(q, jnp.zeros(self.sys.nv, jnp.float32), ctrl=q)
         obs = self._obs(ps)
         return self._state(ps, obs, goal, jnp.bool_(False), {}, {}, jnp.bool_(False))
 
@@ -147,18 +168,25 @@ class UR3e(GoalSizes, PipelineEnv):
         """``N_FRAMES`` physics steps with ``ctrl`` held. ``physics="mjx"``: Brax's ``pipeline_step``
         (``mjx.step`` each substep). ``"fast"``: the first ``N_FRAMES - 1`` substeps by
         :class:`ChainDynamics` on (qpos, qvel) only, the last one by ``mjx.step`` through Brax's pipeline,
-        so the returned pipeline state (every MJX field, Brax's ``x``/``xd``) is built exactly as before."""
+        so the returned pipeline state (every MJX field, Brax's ``x``/``xd``) is built exactly as before.
+        ``"chain"``: all by :class:`ChainDynamics`, and the positions the task reads (``xpos``, ``site_xpos``)
+        by its kinematics at the last substep's start, where ``mjx.step`` computes them (a ``ChainState``)."""
         if self._chain is None:
             return self.pipeline_step(ps, ctrl)
-        n = self._n_frames - 1
+        chain = self.physics == "chain"
+        n = self._n_frames - (0 if chain else 1)
         c = tuple(ctrl[i] for i in range(self.sys.nu))
 
-        def body(qv, _):
-            return self._chain.step(*qv, c), None
+        def body(qvp, _):
+            q, v, _ = qvp
+            return (*self._chain.step(q, v, c), q), None
 
-        qv = (tuple(ps.qpos[i] for i in range(self.sys.nq)), tuple(ps.qvel[i] for i in range(self.sys.nv)))
-        q, v = jax.lax.scan(body, qv, None, n)[0]
-        ps = ps.replace(qpos=jnp.stack(q), qvel=jnp.stack(v), time=ps.time + n * self.sys.opt.timestep)
+        q0 = tuple(ps.qpos[i] for i in range(self.sys.nq))
+        q, v, q_last = jax.lax.scan(body, (q0, tuple(ps.qvel[i] for i in range(self.sys.nv)), q0), None, n)[0]
+        time = ps.time + n * self.sys.opt.timestep
+        if chain:
+            return ChainState(jnp.stack(q), jnp.stack(v), ctrl, time, *self._chain.positions(q_last))
+        ps = ps.replace(qpos=jnp.stack(q), qvel=jnp.stack(v), time=time)
         return self._pipeline.step(self.sys, ps, ctrl, self._debug)
 
     def _obs(self, ps) -> jax.Array:
@@ -220,4 +248,4 @@ class UR3e(GoalSizes, PipelineEnv):
 
 register_environment("asp_jax_ur3e", UR3e)
 
-__all__ = ["PHYSICS", "UR3e", "load_mj_model"]
+__all__ = ["PHYSICS", "ChainState", "UR3e", "load_mj_model"]
