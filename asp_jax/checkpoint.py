@@ -3,7 +3,10 @@
 A checkpoint at ``RUN/checkpoints/<chunk>`` holds the state pytree and a JSON ``meta`` with the chunk
 index and the resolved config. Orbax writes to a temporary directory and renames it when complete, so an
 interrupted save leaves the previous checkpoint intact. ``restore`` refuses a checkpoint whose config
-differs from the run's ``config.yaml``.
+differs from the run's ``config.yaml``. A field added to the state since a checkpoint was written and None
+in the run restoring it (an option it leaves off: ``TD3State.critic_stats``, ``obs_stats``) does not stop the
+restore: orbax records a None node as an entry of the tree, so the two trees differ there alone; the arrays
+are the same, and restore by their paths (``_restore_by_leaves``).
 """
 
 from __future__ import annotations
@@ -65,13 +68,38 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
                     f"({_first_difference(saved, want)}); refusing to resume"
                 )
         try:
-            out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract)))
+            out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract)))["state"]
         except (ValueError, KeyError) as e:
-            lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]  # orbax lists every differing leaf
-            raise CheckpointMismatch(
-                f"{run_dir}: checkpoint {step} does not match this program's state: {' '.join(lines[:2])}"
-            ) from None
-    return out["state"], meta
+            out = _restore_by_leaves(run_dir, step, abstract)
+            if out is None:
+                lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]  # orbax lists every differing leaf
+                raise CheckpointMismatch(
+                    f"{run_dir}: checkpoint {step} does not match this program's state: {' '.join(lines[:2])}"
+                ) from None
+    return out, meta
+
+
+def _names(path) -> tuple[str, ...]:
+    """A tree path as the checkpoint's metadata names it: dataclass fields, dict keys and indices alike."""
+    return tuple(str(getattr(k, "name", getattr(k, "key", getattr(k, "idx", k)))) for k in path)
+
+
+def _restore_by_leaves(run_dir: Path, step: int, abstract: Any):
+    """The state of checkpoint ``step`` whose tree differs from ``abstract``'s only where one of them has a
+    None node (a field added since, off here): restored into the checkpoint's own tree, then placed leaf by
+    leaf (by path) into ``abstract``'s; None where the arrays' paths differ."""
+    handlers = {"state": ocp.StandardCheckpointHandler(), "meta": ocp.JsonCheckpointHandler()}
+    options = ocp.CheckpointManagerOptions(create=False, enable_async_checkpointing=False)
+    with ocp.CheckpointManager(Path(run_dir).absolute() / "checkpoints", options=options,
+                               item_handlers=handlers) as mngr:
+        saved = mngr.item_metadata(step)["state"].tree  # nested dicts (and lists) as written
+        want = {_names(p): x for p, x in jax.tree_util.tree_flatten_with_path(abstract)[0]}
+        if sorted(_names(p) for p, _ in jax.tree_util.tree_flatten_with_path(saved)[0]) != sorted(want):
+            return None
+        target = jax.tree_util.tree_map_with_path(lambda p, _: want[_names(p)], saved)
+        got = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(target)))["state"]
+    got = {_names(p): x for p, x in jax.tree_util.tree_flatten_with_path(got)[0]}
+    return jax.tree_util.tree_map_with_path(lambda p, _: got[_names(p)], abstract)
 
 
 def _abstract(x):

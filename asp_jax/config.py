@@ -198,6 +198,17 @@ class TD3Config:
     obs_norm: bool = _f(False, doc="normalise Bob's observations (with their goals) by a running mean and std kept in "
                                    "his state, merged from each minibatch, clipped to +-5 (HER baselines, FastTD3; "
                                    "issue 42)")
+    crossq: bool = _f(False, doc="CrossQ's critic training (Bhatt et al. 2024): batch renormalisation in the critics "
+                                 "(on the input and after each hidden ReLU), no target networks (the current critics "
+                                 "and actor give the target), one forward pass of the critics on the current and next "
+                                 "states together (issue 42); not with num_atoms > 0")
+    crossq_momentum: float = _f(0.99, lo=0.0, hi=1.0, lo_open=True, hi_open=True,
+                                doc="crossq: the batch renormalisation's running statistics move by 1 - momentum "
+                                    "towards each batch's (CrossQ's 0.99)")
+    crossq_warmup: int = _f(10_000, lo=0, doc="crossq: critic updates of plain batch norm before the renormalisation "
+                                              "starts (SBX: 100,000, most of a 10^5-update run; the fast config's "
+                                              "50 updates per episode reach 10,000 at episode 200, long after the "
+                                              "running statistics settle, ~100 updates at momentum 0.99)")
     hidden: int = _f(128, lo=1)
     layers: int = _f(2, lo=1, hi=8)
     max_steps: int = _f(100, lo=1, doc="Bob's time limit (steps)")
@@ -505,6 +516,9 @@ def _cross_checks(cfg: Config, source: str) -> None:
         raise ConfigError(f"{source}: td3.num_atoms = 1: must be 0 (the expected-value critic) or >= 2 (C51)")
     if cfg.td3.num_atoms and not cfg.td3.v_min < cfg.td3.v_max:
         raise ConfigError(f"{source}: td3.v_min = {cfg.td3.v_min} must be below td3.v_max = {cfg.td3.v_max}")
+    if cfg.td3.crossq and cfg.td3.num_atoms:
+        raise ConfigError(f"{source}: td3.crossq = true has no C51 target: td3.num_atoms must be 0 (got "
+                          f"{cfg.td3.num_atoms})")
     check = teacher_schema(c.name).check
     if check is not None:  # the teacher's own cross-checks (its options against the rest)
         check(cfg, source)

@@ -20,6 +20,10 @@ DDPG_SPEC = td3.from_config(TD3Config(algo="ddpg", hidden=32, batch_size=32), ob
 # issue 42's options: a C51 critic (51 atoms on [-1, 2]) with observation normalisation
 C51_SPEC = td3.from_config(TD3Config(hidden=32, batch_size=32, num_atoms=51, v_min=-1.0, v_max=2.0, obs_norm=True),
                            obs_dim=2, action_dim=1)
+# CrossQ (issue 42): batch renormalisation in the critics, no target networks, the joint forward pass; 100
+# updates of plain batch norm, so the probes' later updates renormalise
+CROSSQ_SPEC = td3.from_config(TD3Config(hidden=32, batch_size=32, crossq=True, crossq_warmup=100), obs_dim=2,
+                              action_dim=1)
 PROBE_HYPER = {"actor_lr": 1e-3, "critic_lr": 3e-3, "tau": 0.05, "expl_noise": 0.1}
 
 
@@ -52,7 +56,8 @@ def _q(spec, state, obs):
     return td3.q_values(spec, state, jnp.repeat(obs[None], 5, 0), a)  # [critics, 5]
 
 
-@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC, C51_SPEC], ids=["td3", "ddpg", "c51_obs_norm"])
+@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC, C51_SPEC, CROSSQ_SPEC],
+                         ids=["td3", "ddpg", "c51_obs_norm", "crossq"])
 def test_td3_probe_one_step_reward_one(spec):
     batch = _batch([[1.0, 0.0]], [1.0], [[0.0, 0.0]], [True])
     state = td3.init(spec, jax.random.PRNGKey(0), PROBE_HYPER)
@@ -62,7 +67,8 @@ def test_td3_probe_one_step_reward_one(spec):
     np.testing.assert_allclose(q, 1.0, atol=0.05)
 
 
-@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC, C51_SPEC], ids=["td3", "ddpg", "c51_obs_norm"])
+@pytest.mark.parametrize("spec", [TD3_SPEC, DDPG_SPEC, C51_SPEC, CROSSQ_SPEC],
+                         ids=["td3", "ddpg", "c51_obs_norm", "crossq"])
 def test_td3_probe_two_step_discount_and_truncation_bootstraps(spec):
     # s0 -> s1 with reward 0 and *not* terminal (bootstrapped, like a time-limit truncation), then
     # s1 -> end with reward 1 (terminal). Q(s1) -> 1, Q(s0) -> gamma.
@@ -627,3 +633,198 @@ def test_obs_norm_statistics_by_hand_and_what_the_networks_see():
     off = td3.init(td3.from_config(TD3Config(hidden=8, layers=1, batch_size=8), obs_dim=3, action_dim=1),
                    jax.random.PRNGKey(0))
     assert off.obs_stats is None and len(jax.tree.leaves(off)) == len(jax.tree.leaves(state)) - 3
+
+
+# -- issue 42: CrossQ (batch renormalisation, no target networks, the joint forward pass) ------------------
+
+
+def _brn_by_hand(x, scale, bias, mean, var, steps, train, warmup, momentum, eps=1e-3, r_max=3.0, d_max=5.0):
+    """Ioffe's batch renormalisation in NumPy: (output, new running mean, new running var)."""
+    sigma = np.sqrt(var + eps)
+    if not train:
+        return (x - mean) / sigma * scale + bias, mean, var
+    mu_b, var_b = x.mean(0), x.var(0)
+    sigma_b = np.sqrt(var_b + eps)
+    r, d = 1.0, 0.0
+    if steps >= warmup:
+        r, d = np.clip(sigma_b / sigma, 1 / r_max, r_max), np.clip((mu_b - mean) / sigma, -d_max, d_max)
+    y = ((x - mu_b) / sigma_b * r + d) * scale + bias
+    return y, momentum * mean + (1 - momentum) * mu_b, momentum * var + (1 - momentum) * var_b
+
+
+def test_batchrenorm_by_hand_warmup_clipping_running_statistics_and_evaluation():
+    """``networks.BatchRenorm``: during warm-up plain batch norm (r = 1, d = 0) whatever the running statistics;
+    after it the r/d-corrected batch norm, with r clipped at r_max = 3 (feature 0: running std far below the
+    batch's) and d at -d_max = -5 (feature 1: running mean far above), and unclipped (feature 2) equal to the
+    running statistics' normalisation; r and d carry no gradient; each training call moves the running mean
+    and var by 1 - momentum towards the batch's and counts itself; evaluation uses the running statistics."""
+    from asp_jax.agents.networks import BatchRenorm
+
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=(6, 3)).astype(np.float32)
+    scale, bias = np.array([2.0, 0.5, 1.5], np.float32), np.array([0.1, -0.2, 0.3], np.float32)
+    mean, var = np.array([0.0, 10.0, 0.2], np.float32), np.array([0.01, 1.0, 2.0], np.float32)
+    params = {"scale": jnp.asarray(scale), "bias": jnp.asarray(bias)}
+
+    def stats(steps):
+        return {"mean": jnp.asarray(mean), "var": jnp.asarray(var), "steps": jnp.int32(steps)}
+
+    layer = BatchRenorm(train=True, momentum=0.9, warmup=2)
+    init = layer.init(jax.random.PRNGKey(0), jnp.asarray(x))
+    np.testing.assert_array_equal(init["params"]["scale"], 1.0)
+    np.testing.assert_array_equal(init["params"]["bias"], 0.0)
+    assert (float(init["batch_stats"]["var"][0]), int(init["batch_stats"]["steps"])) == (1.0, 0)
+    for steps in (1, 2):  # the last warm-up call, then the first renormalised one
+        y, new = layer.apply({"params": params, "batch_stats": stats(steps)}, jnp.asarray(x), mutable=["batch_stats"])
+        want, m, v = _brn_by_hand(x.astype(np.float64), scale, bias, mean, var, steps, True, 2, 0.9)
+        np.testing.assert_allclose(y, want, rtol=1e-5, atol=1e-5)
+        np.testing.assert_allclose(new["batch_stats"]["mean"], m, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(new["batch_stats"]["var"], v, rtol=1e-5, atol=1e-6)
+        assert int(new["batch_stats"]["steps"]) == steps + 1
+    plain = (x - x.mean(0)) / np.sqrt(x.var(0) + 1e-3) * scale + bias
+    np.testing.assert_allclose(layer.apply({"params": params, "batch_stats": stats(1)}, jnp.asarray(x),
+                                           mutable=["batch_stats"])[0], plain, rtol=1e-5, atol=1e-5)
+    sigma, sigma_b = np.sqrt(var + 1e-3), np.sqrt(x.var(0) + 1e-3)
+    assert sigma_b[0] / sigma[0] > 3 and (x.mean(0)[1] - mean[1]) / sigma[1] < -5  # the clips bind
+    assert 1 / 3 < sigma_b[2] / sigma[2] < 3 and abs(x.mean(0)[2] - mean[2]) / sigma[2] < 5  # and here not
+    running = (x - mean) / sigma * scale + bias
+    assert not np.allclose(y[:, :2], running[:, :2], atol=1e-3)
+    np.testing.assert_allclose(y[:, 2], running[:, 2], rtol=1e-5, atol=1e-5)
+    # gradients: those of batch norm with r and d held constant (feature 2, where r and d depend on x)
+    c = jnp.asarray(rng.normal(size=(6, 3)), jnp.float32)
+    r2, d2 = sigma_b[2] / sigma[2], (x.mean(0)[2] - mean[2]) / sigma[2]
+
+    def by_hand(x):
+        mu, s = jnp.mean(x, 0), jnp.sqrt(jnp.var(x, 0) + 1e-3)
+        return jnp.sum(((x[:, 2] - mu[2]) / s[2] * r2 + d2) * c[:, 2])
+
+    def module(x):
+        y, _ = layer.apply({"params": {"scale": jnp.ones(3), "bias": jnp.zeros(3)}, "batch_stats": stats(2)}, x,
+                           mutable=["batch_stats"])
+        return jnp.sum(y[:, 2] * c[:, 2])
+
+    g = jax.grad(module)(jnp.asarray(x))
+    np.testing.assert_allclose(g, jax.grad(by_hand)(jnp.asarray(x)), rtol=1e-4, atol=1e-5)
+    assert float(jnp.max(jnp.abs(g[:, 2]))) > 0.1
+    # evaluation: the running statistics, nothing updated (no mutable collection needed)
+    ev = BatchRenorm(train=False).apply({"params": params, "batch_stats": stats(2)}, jnp.asarray(x))
+    np.testing.assert_allclose(ev, running, rtol=1e-5, atol=1e-5)
+
+
+def _crossq_critics_by_hand(params, stats, x, train, warmup, momentum):
+    """Each critic of a CrossQ spec in NumPy: BatchRenorm, then per hidden layer Dense, ReLU, BatchRenorm,
+    then the output Dense: Q [num_critics, rows] and each BatchRenorm's new (mean, var) [num_critics, f]."""
+    p = jax.tree.map(lambda a: np.asarray(a, np.float64), params["params"]["VmapMLP_0"])
+    s = jax.tree.map(np.asarray, stats["VmapMLP_0"])
+    hidden = sum(k.startswith("Dense_") for k in p) - 1
+    qs, new = [], {i: ([], []) for i in range(hidden + 1)}
+    for c in range(p["Dense_0"]["kernel"].shape[0]):
+        h = np.asarray(x, np.float64)
+        for i in range(hidden + 1):
+            bn, st = p[f"BatchRenorm_{i}"], s[f"BatchRenorm_{i}"]
+            h, mean, var = _brn_by_hand(h, bn["scale"][c], bn["bias"][c], st["mean"][c], st["var"][c],
+                                        int(st["steps"][c]), train, warmup, momentum)
+            new[i][0].append(mean)
+            new[i][1].append(var)
+            h = h @ p[f"Dense_{i}"]["kernel"][c] + p[f"Dense_{i}"]["bias"][c]
+            h = np.maximum(h, 0.0) if i < hidden else h
+        qs.append(h[:, 0])
+    return np.stack(qs), {i: (np.stack(m), np.stack(v)) for i, (m, v) in new.items()}
+
+
+def test_crossq_critic_update_by_hand():
+    """One CrossQ critic step (with obs_norm, 3-step rows and importance weights), by hand: the critics in
+    training mode on the joint batch [(s, a); (s', a')], a' the *current* actor's action at s' (the target
+    networks, made unlike the current ones, are unused), the target R + g min_i Q_i(s', a') from the same
+    forward pass; the loss is the weighted MSE, its gradient does not flow through the target (the Adam step
+    equals the one on the gradient with y held constant, not the one through y); the new running statistics
+    are the joint batch's. Then Q (q_values, q1, the actor's loss) is the critics in evaluation mode on them,
+    and the actor step leaves the targets as they were. Off, the state holds no statistics."""
+    from asp_jax.agents import common
+
+    spec = td3.from_config(TD3Config(hidden=8, layers=1, batch_size=4, crossq=True, crossq_warmup=3,
+                                     crossq_momentum=0.9, obs_norm=True), obs_dim=2, action_dim=1)
+    rng = np.random.default_rng(1)
+
+    def rows(n=4):
+        return td3.Transition(
+            obs=jnp.asarray(rng.normal(size=(n, 2)), jnp.float32),
+            action=jnp.asarray(rng.uniform(-1, 1, (n, 1)), jnp.float32), reward=jnp.zeros(n),
+            next_obs=jnp.asarray(rng.normal(size=(n, 2)), jnp.float32), terminal=jnp.array([False, False, False, True]),
+            weight=jnp.array([0.5, 1.0, 1.5, 2.0]), n_rewards=jnp.asarray(rng.normal(size=(n, 3)), jnp.float32),
+            n_alive=jnp.array([[1, 1, 1], [1, 1, 0], [1, 0, 0], [1, 1, 0]], bool))
+
+    state = td3.init(spec, jax.random.PRNGKey(0), {"target_noise": 0.0, "gamma": 0.5, "critic_lr": 0.01})
+    state, _ = td3.critic_update(spec, state, rows(), jax.random.PRNGKey(3))  # Adam's moments are not zero
+    other = td3.init(spec, jax.random.PRNGKey(9))
+    state = state.replace(target_actor_params=other.actor_params, target_critic_params=other.critic_params)
+    # running statistics unlike the batch's, past the warm-up: the renormalisation acts
+    state = state.replace(critic_stats=jax.tree.map(
+        lambda a: jnp.full_like(a, 5) if a.dtype == jnp.int32 else a + jnp.asarray(rng.uniform(0.2, 0.8, a.shape),
+                                                                                   jnp.float32), state.critic_stats))
+    b = rows()
+    new, m = td3.critic_update(spec, state, b, jax.random.PRNGKey(2))
+
+    stats_ = td3.merge_stats(state.obs_stats, b.obs)
+    mu, sd = np.asarray(stats_.mean), np.maximum(np.sqrt(np.asarray(stats_.var)), 0.01)
+    nrm = lambda o: np.clip((np.asarray(o) - mu) / sd, -5, 5)
+    next_a = np.asarray(spec.actor.apply(state.actor_params, jnp.asarray(nrm(b.next_obs), jnp.float32)))
+    joint = np.concatenate([np.concatenate([nrm(b.obs), np.asarray(b.action)], 1),
+                            np.concatenate([nrm(b.next_obs), next_a], 1)])  # [8, 3]
+    out, new_stats = _crossq_critics_by_hand(state.critic_params, state.critic_stats, joint, True, 3, 0.9)
+    q, q_next = out[:, :4], out[:, 4:]
+    alive = np.asarray(b.n_alive, np.float64)
+    ret = np.sum(0.5 ** np.arange(3) * alive * np.asarray(b.n_rewards), -1)
+    boot = 0.5 ** alive.sum(-1) * (1 - np.asarray(b.terminal, np.float64))
+    y = ret + boot * q_next.min(0)
+    w = np.asarray(b.weight)
+    assert float(m["critic_loss"]) == pytest.approx(sum(np.mean(w * (q[c] - y) ** 2) for c in range(2)), rel=1e-4)
+    assert float(m["q_mean"]) == pytest.approx(np.mean(q[0]), rel=1e-4, abs=1e-6)
+    np.testing.assert_allclose(m["td_abs"], np.max(np.abs(q - y), 0), rtol=1e-4, atol=1e-5)
+    for i, (mean, var) in new_stats.items():
+        got = new.critic_stats["VmapMLP_0"][f"BatchRenorm_{i}"]
+        np.testing.assert_allclose(got["mean"], mean, rtol=1e-4, atol=1e-5)
+        np.testing.assert_allclose(got["var"], var, rtol=1e-4, atol=1e-5)
+        np.testing.assert_array_equal(got["steps"], 6)
+    # the gradient: of the loss with y held constant (an independent apply of the joint batch), not through y
+    x = jnp.asarray(joint, jnp.float32)
+    ret_, boot_ = jnp.asarray(ret, jnp.float32), jnp.asarray(boot, jnp.float32)
+
+    def loss(cp, through_y):
+        o, _ = spec.critic_net(train=True).apply({**cp, "batch_stats": state.critic_stats}, x[:, :2], x[:, 2:],
+                                                 mutable=["batch_stats"])
+        yy = ret_ + boot_ * jnp.min(o[:, 4:], 0)
+        yy = yy if through_y else jax.lax.stop_gradient(yy)
+        return jnp.sum(jnp.mean(b.weight * (o[:, :4] - yy) ** 2, -1))
+
+    h = state.hyper
+    held, through = (common.apply_adam(td3._ADAM, state.critic_params, jax.grad(loss)(state.critic_params, t),
+                                       state.critic_opt, h.critic_lr, h.max_grad_norm)[0] for t in (False, True))
+    _close(new.critic_params, held)
+    assert not all(np.allclose(a, c, atol=1e-6) for a, c in zip(jax.tree.leaves(through), jax.tree.leaves(held)))
+    _close(new.target_critic_params, state.target_critic_params)
+    # every other Q: evaluation mode, on the new running statistics
+    o2 = np.concatenate([nrm(b.obs), np.asarray(b.action)], 1)
+    q_eval, _ = _crossq_critics_by_hand(new.critic_params, new.critic_stats, o2, False, 3, 0.9)
+    np.testing.assert_allclose(td3.q_values(spec, new, b.obs, b.action), q_eval, rtol=1e-4, atol=1e-5)
+    np.testing.assert_allclose(td3.q1(spec, new, b.obs, b.action), q_eval[0], rtol=1e-4, atol=1e-5)
+    a2, m_a = td3.actor_update(spec, new, b)
+    mu_s = np.asarray(spec.actor.apply(new.actor_params, jnp.asarray(nrm(b.obs), jnp.float32)))
+    q_pi, _ = _crossq_critics_by_hand(new.critic_params, new.critic_stats, np.concatenate([nrm(b.obs), mu_s], 1),
+                                      False, 3, 0.9)
+    assert float(m_a["actor_loss"]) == pytest.approx(-np.mean(q_pi[0]), rel=1e-4)
+    for f in ("target_actor_params", "target_critic_params", "critic_stats", "critic_params"):
+        _close(getattr(a2, f), getattr(new, f))
+    assert not np.allclose(a2.actor_params["params"]["MLP_0"]["Dense_0"]["kernel"],
+                           new.actor_params["params"]["MLP_0"]["Dense_0"]["kernel"])
+    # a' is the current actor's, smoothed as TD3's (clipped noise): as a target policy equal to the current one
+    noisy = state.replace(hyper=h.replace(target_noise=jnp.float32(0.3)))
+    plain = dataclasses.replace(spec, crossq=False)
+    np.testing.assert_allclose(td3.target_action(spec, noisy, b.next_obs, jax.random.PRNGKey(4)),
+                               td3.target_action(plain, noisy.replace(target_actor_params=state.actor_params),
+                                                 b.next_obs, jax.random.PRNGKey(4)), rtol=1e-6)
+    # off: no statistics in the state, no BatchRenorm in the critics
+    off = td3.init(dataclasses.replace(spec, crossq=False), jax.random.PRNGKey(0))
+    assert off.critic_stats is None and "BatchRenorm_0" not in off.critic_params["params"]["VmapMLP_0"]
+    with pytest.raises(ValueError, match="num_atoms must be 0"):
+        dataclasses.replace(spec, num_atoms=11)

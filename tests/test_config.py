@@ -71,6 +71,11 @@ def test_overrides(tmp_path):
         ("td3: {n_step: 0}\n", [], r"td3\.n_step = 0: must be >= 1"),
         ("td3: {num_atoms: 1}\n", [], r"td3\.num_atoms = 1: must be 0 .* or >= 2"),
         ("td3: {num_atoms: 51, v_min: 0.0, v_max: 0.0}\n", [], r"td3\.v_min = 0\.0 must be below td3\.v_max"),
+        ("td3: {crossq: true, num_atoms: 51}\n", [], r"td3\.crossq = true has no C51 target: td3\.num_atoms must be 0 "
+                                                    r"\(got 51\)"),
+        ("td3: {crossq: true, crossq_momentum: 1.0}\n", [], r"td3\.crossq_momentum = 1\.0: must be > 0\.0 and < 1\.0"),
+        ("", ["td3.crossq_momentum=0"], r"td3\.crossq_momentum = 0\.0: must be > 0\.0 and < 1\.0"),
+        ("td3: {crossq_warmup: -1}\n", [], r"td3\.crossq_warmup = -1: must be >= 0"),
         ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 3}}\n", [],
          r"alices = 'svpg' needs .* dividing train"),
         ("curriculum: {name: asp, asp: {alices: svpg, num_alices: 2, alice_updates: episode}}\n", [], r"svpg' needs"),

@@ -2,6 +2,8 @@
 whose trial i equals a plain run of that trial's config, and the best config written out."""
 
 import csv
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -160,3 +162,20 @@ def test_a_list_of_trials_runs_each_as_written(tmp_path):
     space.write_text("- {td3.batchsize: 8}\n")
     with pytest.raises(UserError, match="not a config field"):
         sweep.run(base, tmp_path / "sw2", trials=1, space_name=str(space), progress=False)
+
+
+def test_every_shipped_space_file_loads_and_makes_valid_configs_of_the_base_its_command_names():
+    """configs/sweeps/*.yaml: each header's command names its base config; its trials (a list, or the grid or
+    samples of its space) make valid configs of that base, as 'asp-jax sweep' checks before it runs any."""
+    files = sorted((Path(__file__).parents[1] / "configs" / "sweeps").glob("*.yaml"))
+    assert len(files) >= 10
+    for f in files:
+        cfg = C.load(Path(__file__).parents[1] / re.search(r"asp-jax sweep (\S+\.yaml)", f.read_text()).group(1))
+        listed = sweep.load_trial_list(f)
+        if listed is not None:
+            for t in listed:
+                cfg.replace(**t)
+            continue
+        space = sweep.load_space(f)
+        assert sweep.grid_trials(cfg, space) if all(p.kind == "choice" for p in space) else \
+            sweep.sample_trials(cfg, space, 4, rng_seed=0)

@@ -4,6 +4,7 @@ resume continues exactly, mismatched checkpoints are refused."""
 import csv
 import dataclasses
 import json
+import shutil
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -398,6 +399,29 @@ def test_existing_run_dir_is_not_overwritten(tmp_path):
         train.resume(tmp_path / "r", progress_fn=None, episodes=16)
 
 
+def test_a_checkpoint_written_before_a_state_field_resumes_where_its_option_is_off(tmp_path):
+    """Fields added to Bob's state since a checkpoint was written (``critic_stats`` of td3.crossq, ``obs_stats``
+    of td3.obs_norm) are None in a run without their option: a checkpoint whose tree lacks them (as an asp_jax
+    before them wrote it) resumes to the same metrics; one that lacks an array is still refused."""
+    from asp_jax import rundir
+    from asp_jax.program import STATE_LAYOUT
+
+    cfg = tiny(**{"curriculum.name": "random", "train.seeds": 1})
+    train.run(cfg, tmp_path / "full", progress_fn=None)
+    train.run(cfg, tmp_path / "cut", progress_fn=lambda info: False)
+    _, state, chunk = train.restore(tmp_path / "cut")
+    assert state.bob.critic_stats is None and state.bob.obs_stats is None
+    for name, drop in (("old", ("critic_stats", "obs_stats")), ("broken", ("critic_stats", "step"))):
+        bob = {f.name: getattr(state.bob, f.name) for f in dataclasses.fields(state.bob) if f.name not in drop}
+        shutil.copytree(tmp_path / "cut", tmp_path / name)
+        shutil.rmtree(tmp_path / name / "checkpoints" / str(chunk))
+        rundir.save_checkpoint(tmp_path / name, chunk, state.replace(bob=bob), cfg, 1.0, STATE_LAYOUT)
+    train.resume(tmp_path / "old", progress_fn=None)
+    assert _strip_wall(read_metrics(tmp_path / "old")) == _strip_wall(read_metrics(tmp_path / "full"))
+    with pytest.raises(train.RunError, match="does not match this program's state"):
+        train.resume(tmp_path / "broken", progress_fn=None)
+
+
 def test_seed_ids_train_a_subset_equal_to_the_seeds_trained_together_and_plots_combine_them(tmp_path):
     """Issue 18: a 3-seed config split into --seed-ids 0,2 and 1 gives each seed's metrics as the 3-seed run
     (to float tolerance: other programs), and plots read the two directories as one 3-seed run."""
@@ -463,12 +487,20 @@ def test_n_step_returns_train_with_and_without_relabelling(tmp_path, teacher):
     assert len(rows) == 2 and all(np.isfinite(float(r["td3_critic_loss"])) for r in rows)
 
 
-def test_bob_options_of_issue_42_train_and_resume_exactly(tmp_path):
-    """A C51 critic with LayerNorm and observation normalisation (issue 42) trains under HER, and a run cut
-    after its first chunk resumes to the same metrics: the normaliser's statistics are saved and restored."""
-    opts = {"curriculum.name": "her", "train.seeds": 1, "td3.num_atoms": 11, "td3.v_min": -5.0, "td3.v_max": 0.0,
-            "td3.critic_layernorm": True, "td3.obs_norm": True}
-    cfg = tiny(**opts)
+ISSUE_42_OPTIONS = {
+    "c51_layernorm_obs_norm": {"td3.num_atoms": 11, "td3.v_min": -5.0, "td3.v_max": 0.0, "td3.critic_layernorm": True,
+                               "td3.obs_norm": True},
+    # CrossQ with n-step returns and the normaliser; its renormalisation starts within the first chunk
+    "crossq_n_step_obs_norm": {"td3.crossq": True, "td3.crossq_warmup": 4, "td3.n_step": 3, "td3.obs_norm": True},
+}
+
+
+@pytest.mark.parametrize("opts", ISSUE_42_OPTIONS.values(), ids=ISSUE_42_OPTIONS.keys())
+def test_bob_options_of_issue_42_train_and_resume_exactly(tmp_path, opts):
+    """A C51 critic with LayerNorm and observation normalisation, and CrossQ with n-step returns (issue 42),
+    train under HER, and a run cut after its first chunk resumes to the same metrics: the normaliser's and
+    the batch renormalisation's statistics are saved and restored."""
+    cfg = tiny(**{"curriculum.name": "her", "train.seeds": 1}, **opts)
     train.run(cfg, tmp_path / "full", progress_fn=None)
     s = train.run(cfg, tmp_path / "cut", progress_fn=lambda info: False)
     assert s["stopped_early"]
@@ -476,3 +508,6 @@ def test_bob_options_of_issue_42_train_and_resume_exactly(tmp_path):
     rows = read_metrics(tmp_path / "full")
     assert len(rows) == 2 and all(np.isfinite(float(r["td3_critic_loss"])) for r in rows)
     assert _strip_wall(read_metrics(tmp_path / "cut")) == _strip_wall(rows)
+    if cfg.td3.crossq:  # the batch renormalisation's statistics are in the checkpoint, past their warm-up
+        steps = train.restore(tmp_path / "cut")[1].bob.critic_stats["VmapMLP_0"]["BatchRenorm_0"]["steps"]
+        assert int(np.min(steps)) > cfg.td3.crossq_warmup

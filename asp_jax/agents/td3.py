@@ -42,6 +42,18 @@ Options of issue 42 (off by default; off, the update is the one above):
 - ``obs_norm``: ``state.obs_stats`` (``ObsStats``) holds a running mean and variance of the observations,
   merged from each critic minibatch (Chan et al.'s parallel formula); every network sees
   clip((o - mean) / max(std, 0.01), -5, 5) (HER baselines' normaliser: eps 0.01, clip 5).
+- ``crossq``, CrossQ's critic training (Bhatt et al. 2024, as SBX): each critic has a ``BatchRenorm`` on its
+  input and after each hidden ReLU (``networks.BatchRenorm``: momentum ``crossq_momentum``, plain batch norm
+  for the first ``crossq_warmup`` critic updates), its running statistics in ``state.critic_stats`` (not in
+  ``critic_params``: Adam never sees them); no target networks: y = R + g min_i Q_i(s', a') with the current
+  critics and a' the current actor's smoothed action (``target_action``), under stop_gradient; the joint
+  forward pass: one training-mode apply of the critics on (s, a) and (s', a') concatenated along the batch,
+  so the batch statistics are those of both (and the new running statistics come from it). Every other Q
+  (the actor's, VDS's, the Q-filter's) is the critics in evaluation mode, on the running statistics. No
+  Polyak averaging (the target fields stay as initialised). Left out of CrossQ: Adam's beta1 0.5 (Adam
+  keeps PyTorch's 0.9, as the other options), the actor's BatchRenorm and its 2,048-unit critics (``hidden``
+  sets both networks' width); not with a C51 critic. A checkpoint of before ``critic_stats`` existed
+  restores where crossq is off (``checkpoint.restore``).
 """
 
 from __future__ import annotations
@@ -110,15 +122,29 @@ class TD3Spec:
     v_min: float = _D.v_min
     v_max: float = _D.v_max
     obs_norm: bool = _D.obs_norm
+    crossq: bool = _D.crossq
+    crossq_momentum: float = _D.crossq_momentum
+    crossq_warmup: int = _D.crossq_warmup
     defaults: TD3Hyper = field(default_factory=TD3Hyper)
+
+    def __post_init__(self):
+        if self.crossq and self.num_atoms:
+            raise ValueError("crossq has no C51 target: num_atoms must be 0")
 
     @property
     def actor(self) -> Actor:
         return Actor(self.hidden, self.layers, self.action_dim)
 
+    def critic_net(self, num_critics: int | None = None, train: bool = False) -> Critic:
+        """The critics (``num_critics`` of them, default all); ``train``: CrossQ's BatchRenorm on batch statistics."""
+        n = self.num_critics if num_critics is None else num_critics
+        return Critic(self.hidden, self.layers, n, self.critic_layernorm, self.num_atoms, batchrenorm=self.crossq,
+                      train=train, momentum=self.crossq_momentum, warmup=self.crossq_warmup)
+
     @property
     def critic(self) -> Critic:
-        return Critic(self.hidden, self.layers, self.num_critics, self.critic_layernorm, self.num_atoms)
+        """The critics as every Q value but CrossQ's critic loss reads them (BatchRenorm on running statistics)."""
+        return self.critic_net()
 
     @property
     def support(self) -> jax.Array:
@@ -146,6 +172,7 @@ class TD3State:
     hyper: TD3Hyper
     step: jax.Array  # critic updates done
     obs_stats: Any = None  # ObsStats with obs_norm, else None (the pytree of runs without it is unchanged)
+    critic_stats: Any = None  # crossq: the critics' ``batch_stats`` (BatchRenorm's running statistics), else None
 
 
 _ADAM = common.adam(1e-8)
@@ -166,7 +193,9 @@ def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
         uniform_target_noise=cfg.uniform_target_noise, bc_coef=getattr(cfg, "bc_coef", 0.0),
         q_filter=getattr(cfg, "q_filter", True), critic_layernorm=getattr(cfg, "critic_layernorm", False),
         num_atoms=getattr(cfg, "num_atoms", 0), v_min=getattr(cfg, "v_min", _D.v_min),
-        v_max=getattr(cfg, "v_max", _D.v_max), obs_norm=getattr(cfg, "obs_norm", False), defaults=defaults,
+        v_max=getattr(cfg, "v_max", _D.v_max), obs_norm=getattr(cfg, "obs_norm", False),
+        crossq=getattr(cfg, "crossq", False), crossq_momentum=getattr(cfg, "crossq_momentum", _D.crossq_momentum),
+        crossq_warmup=getattr(cfg, "crossq_warmup", _D.crossq_warmup), defaults=defaults,
     )
 
 
@@ -176,6 +205,10 @@ def init(spec: TD3Spec, key: jax.Array, hyper: TD3Hyper | dict | None = None) ->
     act = jnp.zeros((1, spec.action_dim))
     actor_params = spec.actor.init(k_actor, obs)
     critic_params = spec.critic.init(k_critic, obs, act)
+    critic_stats = None
+    if spec.crossq:  # the running statistics leave the parameters, which Adam trains
+        critic_stats = critic_params["batch_stats"]
+        critic_params = {"params": critic_params["params"]}
     return TD3State(
         actor_params=actor_params, critic_params=critic_params,
         target_actor_params=actor_params, target_critic_params=critic_params,
@@ -183,6 +216,7 @@ def init(spec: TD3Spec, key: jax.Array, hyper: TD3Hyper | dict | None = None) ->
         hyper=common.as_hyper(TD3Hyper, spec.defaults, hyper), step=jnp.int32(0),
         obs_stats=(ObsStats(jnp.float32(0.0), jnp.zeros(spec.obs_dim), jnp.ones(spec.obs_dim)) if spec.obs_norm
                    else None),
+        critic_stats=critic_stats,
     )
 
 
@@ -215,10 +249,15 @@ def expected(spec: TD3Spec, out: jax.Array) -> jax.Array:
     return out if not spec.num_atoms else jax.nn.softmax(out, axis=-1) @ spec.support
 
 
+def critic_variables(state: TD3State, params: Any) -> Any:
+    """What the critics' ``apply`` takes: ``params``, with CrossQ's running statistics (``state.critic_stats``)."""
+    return params if state.critic_stats is None else {**params, "batch_stats": state.critic_stats}
+
+
 def q_values(spec: TD3Spec, state: TD3State, obs: jax.Array, action: jax.Array, params: Any = None) -> jax.Array:
     """Q_i(obs, action) of every critic [num_critics, ...batch] (``params``: the current critics by default)."""
     params = state.critic_params if params is None else params
-    return expected(spec, spec.critic.apply(params, normalise(state, obs), action))
+    return expected(spec, spec.critic.apply(critic_variables(state, params), normalise(state, obs), action))
 
 
 def act(spec: TD3Spec, state: TD3State, obs: jax.Array, key: jax.Array | None = None) -> jax.Array:
@@ -237,9 +276,10 @@ def as_transition(data: Any) -> Transition:
 
 
 def target_action(spec: TD3Spec, state: TD3State, next_obs: jax.Array, key: jax.Array) -> jax.Array:
-    """a'(s') of Algorithm 5 line 13: the target policy, smoothed by clipped noise for TD3."""
+    """a'(s') of Algorithm 5 line 13: the target policy (``crossq``: the current one), smoothed by clipped
+    noise for TD3."""
     h = state.hyper
-    next_a = policy(spec, state, state.target_actor_params, next_obs)
+    next_a = policy(spec, state, state.actor_params if spec.crossq else state.target_actor_params, next_obs)
     if not spec.target_smoothing:
         return next_a
     if spec.uniform_target_noise:  # the thesis's bug: U[0, sigma] instead of N(0, sigma)
@@ -291,48 +331,73 @@ def target_distribution(spec: TD3Spec, state: TD3State, b: Transition, key: jax.
     return jax.lax.stop_gradient(project(spec, reward[:, None] + boot[:, None] * spec.support, p))
 
 
+def joint_forward(spec: TD3Spec, state: TD3State, params: Any, obs: jax.Array, action: jax.Array,
+                  next_obs: jax.Array, next_a: jax.Array) -> tuple[jax.Array, jax.Array, Any]:
+    """CrossQ's joint forward pass: one training-mode apply of the critics ``params`` on (obs, action) and
+    (next_obs, next_a) concatenated along the batch, so the batch statistics are those of both (observations
+    as the networks see them, ``normalise``): (Q_i(s, a) [num_critics, batch], min_i Q_i(s', a') [batch], the
+    new ``batch_stats``, BatchRenorm's running statistics moved by this batch)."""
+    n = obs.shape[0]
+    out, new = spec.critic_net(train=True).apply(
+        critic_variables(state, params), jnp.concatenate([obs, next_obs]), jnp.concatenate([action, next_a]),
+        mutable=["batch_stats"],
+    )  # [num_critics, 2 batch]
+    return out[:, :n], jnp.min(out[:, n:], axis=0), new["batch_stats"]
+
+
 def critic_update(spec: TD3Spec, state: TD3State, batch: Any, key: jax.Array) -> tuple[TD3State, dict]:
     """The critic half of one TD3 update (Algorithm 5 lines 12-15): one Adam step on the twin critics' MSE
-    to y (``td_target``), or with a C51 critic their cross-entropy to ``target_distribution``; merges the
-    minibatch into ``obs_stats`` first (``obs_norm``); counts the update in ``state.step``."""
+    to y (``td_target``), or with a C51 critic their cross-entropy to ``target_distribution``, or with
+    ``crossq`` their MSE to y = R + g min_i Q_i(s', a') of the current critics, from the joint forward pass
+    that also gives ``critic_stats``; merges the minibatch into ``obs_stats`` first (``obs_norm``); counts
+    the update in ``state.step``."""
     b = as_transition(batch)
     h = state.hyper
     if spec.obs_norm:
         state = state.replace(obs_stats=merge_stats(state.obs_stats, b.obs))
     obs = normalise(state, b.obs)
     w = 1.0 if b.weight is None else b.weight
-    if spec.num_atoms:
+    if spec.crossq:  # y comes from the critics being trained, inside the loss
+        reward, boot = returns(state, b)
+        next_a = jax.lax.stop_gradient(target_action(spec, state, b.next_obs, key))
+    elif spec.num_atoms:
         target = target_distribution(spec, state, b, key)  # [batch, num_atoms]
         y = target @ spec.support
     else:
         y = td_target(spec, state, b, key)
 
     def critic_loss(cp):
-        out = spec.critic.apply(cp, obs, b.action)  # [num_critics, batch(, num_atoms)]
+        if spec.crossq:
+            out, q_next, stats = joint_forward(spec, state, cp, obs, b.action, normalise(state, b.next_obs), next_a)
+            y_ = jax.lax.stop_gradient(reward + boot * q_next)
+        else:
+            out, y_, stats = spec.critic.apply(cp, obs, b.action), y, None  # [num_critics, batch(, num_atoms)]
         if spec.num_atoms:
             per_row = -jnp.sum(target[None] * jax.nn.log_softmax(out, axis=-1), axis=-1)
         else:
-            per_row = (out - y[None]) ** 2
-        return jnp.sum(jnp.mean(w * per_row, axis=-1)), expected(spec, out)
+            per_row = (out - y_[None]) ** 2
+        return jnp.sum(jnp.mean(w * per_row, axis=-1)), (expected(spec, out), y_, stats)
 
-    (c_loss, q), c_grads = jax.value_and_grad(critic_loss, has_aux=True)(state.critic_params)
+    (c_loss, (q, y, stats)), c_grads = jax.value_and_grad(critic_loss, has_aux=True)(state.critic_params)
     critic_params, critic_opt, _ = common.apply_adam(
         _ADAM, state.critic_params, c_grads, state.critic_opt, h.critic_lr, h.max_grad_norm
     )
     new = state.replace(critic_params=critic_params, critic_opt=critic_opt, step=state.step + 1)
+    if spec.crossq:
+        new = new.replace(critic_stats=stats)
     return new, {"critic_loss": c_loss, "q_mean": jnp.mean(q[0]), "td_abs": jnp.max(jnp.abs(q - y[None]), axis=0)}
 
 
 def q1(spec: TD3Spec, state: TD3State, obs: jax.Array, action: jax.Array) -> jax.Array:
     """Q_1(s, a) of the current critics alone: the first of the stacked critics, without computing the others."""
-    first = Critic(spec.hidden, spec.layers, 1, spec.critic_layernorm, spec.num_atoms)
-    out = first.apply(jax.tree.map(lambda p: p[:1], state.critic_params), normalise(state, obs), action)
-    return expected(spec, out)[0]
+    first = jax.tree.map(lambda p: p[:1], critic_variables(state, state.critic_params))
+    return expected(spec, spec.critic_net(1).apply(first, normalise(state, obs), action))[0]
 
 
 def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, dict]:
     """The delayed half (Algorithm 5 lines 16-19): one Adam step of the actor on -Q_1(s, mu(s)) (+ the
-    ``action_l2`` penalty) with the current critics, then Polyak averaging of every target with ``tau``."""
+    ``action_l2`` penalty) with the current critics, then Polyak averaging of every target with ``tau``
+    (none with ``crossq``, which has no target networks)."""
     b = as_transition(batch)
     h = state.hyper
 
@@ -353,11 +418,10 @@ def actor_update(spec: TD3Spec, state: TD3State, batch: Any) -> tuple[TD3State, 
     actor_params, actor_opt, _ = common.apply_adam(
         _ADAM, state.actor_params, a_grads, state.actor_opt, h.actor_lr, h.max_grad_norm
     )
-    new = state.replace(
-        actor_params=actor_params, actor_opt=actor_opt,
-        target_actor_params=common.polyak(state.target_actor_params, actor_params, h.tau),
-        target_critic_params=common.polyak(state.target_critic_params, state.critic_params, h.tau),
-    )
+    new = state.replace(actor_params=actor_params, actor_opt=actor_opt)
+    if not spec.crossq:
+        new = new.replace(target_actor_params=common.polyak(state.target_actor_params, actor_params, h.tau),
+                          target_critic_params=common.polyak(state.target_critic_params, state.critic_params, h.tau))
     return new, {"actor_loss": a_loss} | aux
 
 
@@ -423,7 +487,7 @@ def update_many(
 
 __all__ = [
     "ObsStats", "TD3Hyper", "TD3Spec", "TD3State", "Transition", "act", "actor_update", "as_transition",
-    "critic_update", "expected", "from_config", "init", "merge_stats", "normalise", "policy", "project", "q1",
-    "q_values", "returns", "target_action", "target_distribution", "td_target", "update", "update_block",
-    "update_many",
+    "critic_update", "critic_variables", "expected", "from_config", "init", "joint_forward", "merge_stats",
+    "normalise", "policy", "project", "q1", "q_values", "returns", "target_action", "target_distribution",
+    "td_target", "update", "update_block", "update_many",
 ]
