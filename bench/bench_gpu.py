@@ -7,7 +7,7 @@ Parts (each runs in its own process with its own time budget; a part that fails,
 loses only itself; each part's record says ``status``, ``wall_s``, ``budget_s`` and ``hit_budget``):
 
 a_env          UR3e env steps/s of ``vmap(env.step)`` under ``lax.scan`` (``bench_env.bench_mjx``, AOT,
-               compile apart) for B = 1k, 4k, 16k, 64k with ``env.physics`` fast and mjx; MJX's Warp
+               compile apart) for B = 1k, 4k, 16k, 64k with ``env.physics`` fast, chain and mjx; MJX's Warp
                backend (raw ``mjx.step``, ``put_model(..., impl="warp")``) only if ``warp`` imports; against
                the same machine's MuJoCo C ``mujoco.rollout`` on all cores (``bench_env.bench_c``) in a
                separate process that never starts JAX.
@@ -274,7 +274,7 @@ def part_a(sz: dict, part: Part, args) -> None:
     part.set("c_rollout", {"status": c_status, "wall_s": round(time.perf_counter() - t0, 1), "threads": threads,
                            "steps_per_call": T, "rows": c_rows})
 
-    # 2. JAX: fast and mjx physics. Largest B first: if the budget runs out, the small ones go.
+    # 2. JAX: every physics (fast, mjx, chain). Largest B first: if the budget runs out, the small ones go.
     import bench_env
     import jax
 

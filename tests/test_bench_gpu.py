@@ -54,11 +54,12 @@ def test_quick_has_every_part_with_numbers(quick):
     a = d["parts"]["a_env"]["result"]
     assert a["c_rollout"]["status"] == "ok" and a["c_rollout"]["rows"]
     assert all(_pos(r["env_steps_per_s"]) for r in a["c_rollout"]["rows"])
-    for ph in ("fast", "mjx"):
+    physics = ("fast", "chain", "mjx")
+    for ph in physics:
         rows = [r for r in a["jax_rows"] if r["physics"] == ph]
         assert rows and all(_pos(r["env_steps_per_s"]) and _pos(r["compile_s"]) and _pos(r["vs_c"]) for r in rows)
         assert _pos(a["summary"][ph]["best_env_steps_per_s"])
-    assert set(a["summary"]["faster_physics_by_B"].values()) <= {"fast", "mjx"}
+    assert set(a["summary"]["faster_physics_by_B"].values()) <= set(physics)
     warp = a["warp"]
     assert warp.get("skipped") or (warp["rows"] and all(_pos(r.get("env_steps_per_s")) for r in warp["rows"]))
 
@@ -90,7 +91,7 @@ def test_quick_has_every_part_with_numbers(quick):
 
     t = d["targets"]
     assert "note" in t and all(v["met"] is None for k, v in t.items() if k != "note")
-    assert t["env_steps_per_s_ge_1e6"]["value"] == max(a["summary"][p]["best_env_steps_per_s"] for p in ("fast", "mjx"))
+    assert t["env_steps_per_s_ge_1e6"]["value"] == max(a["summary"][p]["best_env_steps_per_s"] for p in physics)
 
 
 def test_missing_fast_config_is_a_stated_skip(tmp_path):
