@@ -5,6 +5,6 @@
 # JAX_COMPILATION_CACHE_DIR=$(mktemp -d) asp-jax sweep configs/ur3e_sparse_her_fast.yaml \
 #   --space configs/sweeps/ur3e_parallel_crossq.yaml --seeds-per-trial 5 --objective time --target 0.8 \
 #   --stop-at-target --budget-s 330 --set train.seed=0 --out docs/data/sweeps/ur3e_parallel_crossq_s0
-# (and --set train.seed=5, 10 into _s5, _s10). Not run yet.
+# (and --set train.seed=5, 10 into _s5, _s10). Ran 2026-12-24: docs/data/sweeps/ur3e_parallel_crossq_s{0,5,10}.
 - {td3.crossq: true}                                        # CrossQ on top of the fast config
 - {td3.crossq: true, td3.obs_norm: true, td3.n_step: 3}     # CrossQ on top of the winner
