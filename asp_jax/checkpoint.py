@@ -70,7 +70,7 @@ def restore(run_dir: Path, like: Any, expect_config: dict | None = None, step: i
         try:
             out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract)))["state"]
         except (ValueError, KeyError) as e:
-            out = _restore_by_leaves(run_dir, step, abstract)
+            out = _restore_by_leaves(mngr, step, abstract)
             if out is None:
                 lines = [ln.strip() for ln in str(e).splitlines() if ln.strip()]  # orbax lists every differing leaf
                 raise CheckpointMismatch(
@@ -84,20 +84,16 @@ def _names(path) -> tuple[str, ...]:
     return tuple(str(getattr(k, "name", getattr(k, "key", getattr(k, "idx", k)))) for k in path)
 
 
-def _restore_by_leaves(run_dir: Path, step: int, abstract: Any):
+def _restore_by_leaves(mngr: ocp.CheckpointManager, step: int, abstract: Any):
     """The state of checkpoint ``step`` whose tree differs from ``abstract``'s only where one of them has a
     None node (a field added since, off here): restored into the checkpoint's own tree, then placed leaf by
     leaf (by path) into ``abstract``'s; None where the arrays' paths differ."""
-    handlers = {"state": ocp.StandardCheckpointHandler(), "meta": ocp.JsonCheckpointHandler()}
-    options = ocp.CheckpointManagerOptions(create=False, enable_async_checkpointing=False)
-    with ocp.CheckpointManager(Path(run_dir).absolute() / "checkpoints", options=options,
-                               item_handlers=handlers) as mngr:
-        saved = mngr.item_metadata(step)["state"].tree  # nested dicts (and lists) as written
-        want = {_names(p): x for p, x in jax.tree_util.tree_flatten_with_path(abstract)[0]}
-        if sorted(_names(p) for p, _ in jax.tree_util.tree_flatten_with_path(saved)[0]) != sorted(want):
-            return None
-        target = jax.tree_util.tree_map_with_path(lambda p, _: want[_names(p)], saved)
-        got = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(target)))["state"]
+    saved = mngr.item_metadata(step)["state"].tree  # nested dicts (and lists) as written
+    want = {_names(p): x for p, x in jax.tree_util.tree_flatten_with_path(abstract)[0]}
+    if sorted(_names(p) for p, _ in jax.tree_util.tree_flatten_with_path(saved)[0]) != sorted(want):
+        return None
+    target = jax.tree_util.tree_map_with_path(lambda p, _: want[_names(p)], saved)
+    got = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(target)))["state"]
     got = {_names(p): x for p, x in jax.tree_util.tree_flatten_with_path(got)[0]}
     return jax.tree_util.tree_map_with_path(lambda p, _: got[_names(p)], abstract)
 
