@@ -173,20 +173,17 @@ class UR3e(GoalSizes, PipelineEnv):
         by its kinematics at the last substep's start, where ``mjx.step`` computes them (a ``ChainState``)."""
         if self._chain is None:
             return self.pipeline_step(ps, ctrl)
-        chain = self.physics == "chain"
-        n = self._n_frames - (0 if chain else 1)
         c = tuple(ctrl[i] for i in range(self.sys.nu))
-
-        def body(qvp, _):
-            q, v, _ = qvp
-            return (*self._chain.step(q, v, c), q), None
-
-        q0 = tuple(ps.qpos[i] for i in range(self.sys.nq))
-        q, v, q_last = jax.lax.scan(body, (q0, tuple(ps.qvel[i] for i in range(self.sys.nv)), q0), None, n)[0]
-        time = ps.time + n * self.sys.opt.timestep
-        if chain:
-            return ChainState(jnp.stack(q), jnp.stack(v), ctrl, time, *self._chain.positions(q_last))
-        ps = ps.replace(qpos=jnp.stack(q), qvel=jnp.stack(v), time=time)
+        qv = (tuple(ps.qpos[i] for i in range(self.sys.nq)), tuple(ps.qvel[i] for i in range(self.sys.nv)))
+        if self.physics == "chain":  # every substep; the carry also keeps q before the last one, for positions
+            n = self._n_frames
+            q, v, q_last = jax.lax.scan(lambda s, _: ((*self._chain.step(s[0], s[1], c), s[0]), None),
+                                        (*qv, qv[0]), None, n)[0]
+            return ChainState(jnp.stack(q), jnp.stack(v), ctrl, ps.time + n * self.sys.opt.timestep,
+                              *self._chain.positions(q_last))
+        n = self._n_frames - 1
+        q, v = jax.lax.scan(lambda s, _: (self._chain.step(*s, c), None), qv, None, n)[0]
+        ps = ps.replace(qpos=jnp.stack(q), qvel=jnp.stack(v), time=ps.time + n * self.sys.opt.timestep)
         return self._pipeline.step(self.sys, ps, ctrl, self._debug)
 
     def _obs(self, ps) -> jax.Array:
