@@ -43,13 +43,15 @@ def env():
 
 @pytest.fixture(scope="module")
 def fns(env):
-    """Compiled once per module: single reset/step and their vmapped versions. ``reset`` is always called
+    """Compiled once per module: single reset/step, their vmapped versions and the ``mjx`` physics' vmapped
+    step. ``reset`` is always called
     with (key, init, goal) so each compiles once."""
     return {
         "reset": jax.jit(env.reset),
         "step": jax.jit(env.step),
         "vreset": jax.jit(jax.vmap(env.reset)),
         "vstep": jax.jit(jax.vmap(env.step)),
+        "mjx_vstep": jax.jit(jax.vmap(UR3e(reward="dense", physics="mjx").step)),  # compiled on first use
     }
 
 
@@ -338,7 +340,7 @@ def test_fast_and_chain_physics_match_mjx(env, fns, physics):
     else:
         chain = UR3e(reward="dense", physics="chain")
         reset, step = jax.jit(jax.vmap(chain.reset)), jax.jit(jax.vmap(chain.step))
-    mjx_step = jax.jit(jax.vmap(UR3e(reward="dense", physics="mjx").step))
+    mjx_step = fns["mjx_vstep"]
     s0 = fns["vreset"](keys, jax.vmap(env.sample_init)(keys), jax.vmap(env.sample_goal)(keys))
     s, s_mjx = reset(keys, jax.vmap(env.sample_init)(keys), jax.vmap(env.sample_goal)(keys)), s0
     max_qvel = 0.0
