@@ -44,8 +44,7 @@ def env():
 @pytest.fixture(scope="module")
 def fns(env):
     """Compiled once per module: single reset/step, their vmapped versions and the ``mjx`` physics' vmapped
-    step. ``reset`` is always called
-    with (key, init, goal) so each compiles once."""
+    step. ``reset`` is always called with (key, init, goal) so each compiles once."""
     return {
         "reset": jax.jit(env.reset),
         "step": jax.jit(env.step),
