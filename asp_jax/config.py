@@ -338,7 +338,7 @@ def _hints(cls) -> dict:
     return typing.get_type_hints(cls)
 
 
-def _allowed(f: dataclasses.Field) -> str:
+def allowed(f: dataclasses.Field) -> str:
     m = f.metadata
     if m.get("choices") is not None:
         return "one of " + ", ".join(repr(c) for c in m["choices"])
@@ -398,7 +398,7 @@ def _check_range(value: Any, f: dataclasses.Field, where: str) -> None:
         if hi is not None:
             ok &= value < hi if m["hi_open"] else value <= hi
     if not ok:
-        raise ConfigError(f"{where} = {value!r}: must be {_allowed(f)}")
+        raise ConfigError(f"{where} = {value!r}: must be {allowed(f)}")
 
 
 def _build(cls, data: Any, prefix: str, source: str):
@@ -427,7 +427,7 @@ def _build(cls, data: Any, prefix: str, source: str):
     return cls(**kwargs)
 
 
-def _moved(key: str) -> tuple[str, str] | None:
+def moved_to(key: str) -> tuple[str, str] | None:
     """(section, field) of a flat curriculum key from before teachers had sections (issue 38), else None."""
     if key in HER_MOVED:
         return "her", HER_MOVED[key]
@@ -451,7 +451,7 @@ def _build_curriculum(data: Any, prefix: str, source: str) -> CurriculumConfig:
         if key == "her":
             raise ConfigError(f"{source}: {prefix}her: HER relabelling options, but teacher {name!r} does not "
                               f"relabel and {prefix}hindsight is false; remove the section or set hindsight: true")
-        moved = _moved(key)
+        moved = moved_to(key)
         if moved and (moved[0] == name or (moved[0] == "her" and relabels)):
             raise ConfigError(f"{source}: {prefix}{key} is now {prefix}{moved[0]}.{moved[1]} (each teacher's options "
                               f"have their own section); 'asp-jax config --migrate FILE' rewrites a config file")
@@ -490,7 +490,7 @@ def migrate(data: dict) -> tuple[dict, list[str]]:
     relabels = cur.get("hindsight") is True or schema.relabels
     new, notes = {}, []
     for key, value in cur.items():
-        moved = _moved(key)
+        moved = moved_to(key)
         if moved is None:
             new[key] = {**new.get(key, {}), **value} if isinstance(value, dict) else value
             continue
@@ -644,64 +644,12 @@ def read(path: str | Path) -> dict:
     return data
 
 
-def migrate_file(path: str | Path) -> list[str]:
-    """``asp-jax config --migrate``: rewrites a config file of before issue 38 in today's layout (atomically,
-    after validating it) and returns one line per change; [] for a file already in it. Only the top-level
-    ``curriculum`` entry is rewritten, so every other line and comment stays; comments mentioning an old
-    dotted key get its new name."""
-    from asp_jax.files import atomic_write_text
-
-    path = Path(path)
-    data = read(path)
-    new, notes = migrate(data)
-    if new == data:
-        return []
-    from_dict({"name": path.stem, **new}, source=str(path))  # refuse to write a config that would not load
-
-    def renamed(m: re.Match) -> str:
-        moved = _moved(m.group(1))
-        return f"curriculum.{moved[0]}.{moved[1]}" if moved else m.group(0)
-
-    lines = [re.sub(r"curriculum\.(\w+)", renamed, ln) if ln.lstrip().startswith("#") else ln
-             for ln in path.read_text().splitlines()]
-    entry = yaml.safe_dump({"curriculum": new["curriculum"]}, sort_keys=False, default_flow_style=None, width=100)
-    start = next((i for i, ln in enumerate(lines) if ln.startswith("curriculum:")), None)
-    if start is None:  # not a block mapping at the top: the whole file in block style, its comments first
-        body = [ln for ln in lines if ln.lstrip().startswith("#")] + [yaml.safe_dump(new, sort_keys=False)]
-    else:
-        end = next((i for i in range(start + 1, len(lines)) if lines[i][:1] not in ("", " ", "\t", "#")), len(lines))
-        body = lines[:start] + entry.rstrip("\n").splitlines() + lines[end:]
-    atomic_write_text(path, "\n".join(body).rstrip("\n") + "\n")
-    return notes or ["curriculum: sections reordered"]
-
-
 def dump(cfg: Config) -> str:
     return yaml.safe_dump(to_dict(cfg), sort_keys=False)
 
 
-def field_docs(cls=Config, prefix: str = "") -> list[tuple[str, Any, str, str]]:
-    """(dotted name, default, allowed, doc) for every field: used by ``asp-jax config --help``."""
-    rows = []
-    hints = _hints(cls)
-    for f in dataclasses.fields(cls):
-        typ = hints[f.name]
-        if typ is CurriculumConfig:
-            teacher_schema("random")  # the built-in teachers' names and sections
-            rows += field_docs(typ, prefix + f.name + ".")
-            for name, schema in TEACHER_SCHEMAS.items():
-                if schema.options is not None:
-                    rows += field_docs(schema.options, f"{prefix}{f.name}.{name}.")
-        elif f.name == "options" and cls is CurriculumConfig:
-            continue
-        elif dataclasses.is_dataclass(typ):
-            rows += field_docs(typ, prefix + f.name + ".")
-        else:
-            rows.append((prefix + f.name, f.default, _allowed(f), f.metadata.get("doc", "")))
-    return rows
-
-
 __all__ = [
     "Config", "ConfigError", "CurriculumConfig", "EnvConfig", "HERConfig", "PPOConfig", "TD3Config", "TeacherSchema",
-    "TrainConfig", "apply_overrides", "dump", "field_docs", "from_dict", "load", "migrate", "option", "read",
+    "TrainConfig", "allowed", "apply_overrides", "dump", "from_dict", "load", "migrate", "moved_to", "option", "read",
     "register_teacher", "teacher_schema", "to_dict", "build",
 ]

@@ -2,7 +2,7 @@
 
 Layout (the trainer's contract): ``config.yaml`` (resolved ``asp_jax.config.Config``), ``versions.json``,
 ``metrics.csv`` (one row per seed and evaluation, NaN where not applicable) in the columns the trainer
-writes (``asp_jax.rundir.known_columns()``), and ``curriculum/goals_<first episode, 9 digits>.npz`` per
+writes (``asp_jax.apps.runfiles.known_columns()``), and ``curriculum/goals_<first episode, 9 digits>.npz`` per
 compiled chunk with ``episode`` [E], ``goal`` [S, E, D], ``success`` [S, E], ``from_alice`` [S, E].
 """
 
@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from asp_jax import config
-from asp_jax.rundir import known_columns
+from asp_jax.apps.runfiles import known_columns
 
 # the trainer's own column list, so the fixture cannot drift from what it writes
 COLUMNS = tuple(known_columns())

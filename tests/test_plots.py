@@ -11,7 +11,7 @@ import pytest
 from PIL import Image
 
 from asp_jax import rundir
-from asp_jax.apps import plots, stats
+from asp_jax.apps import plots, runfiles, stats
 from tests._rundir import write_run_dir
 from tests._tiny import HANG_GUARD_S
 
@@ -81,7 +81,7 @@ def test_pointmass_curriculum(tmp_path, dim):
 def test_curriculum_uses_only_alice_goals_and_caps_frames(tmp_path):
     run = write_run_dir(tmp_path / "r", env="pointmass", dim=2, curriculum="asp", seeds=2, episodes=1000,
                         eval_every=100, chunk_episodes=300)
-    cur = rundir.read_curriculum(run)
+    cur = runfiles.read_curriculum(run)
     assert cur["goal"].shape == (2, 1000, 2) and (np.diff(cur["episode"]) == 1).all()
     fig = plots.curriculum_figure(plots.load_run(run), tmp_path / "c.png", frame_episodes=100, max_frames=3)
     _check_png(fig)

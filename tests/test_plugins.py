@@ -18,6 +18,7 @@ from flax import struct
 
 from asp_jax import config as C
 from asp_jax import curricula, envs, train
+from asp_jax.apps import configs
 from asp_jax.curricula.base import Teacher
 from asp_jax.envs.base import State
 from tests._tiny import TINY
@@ -124,4 +125,4 @@ def test_a_teachers_section_is_validated_listed_and_refused_under_another_teache
     with pytest.raises(C.ConfigError, match=r"curriculum\.repeat_failures: options of teacher 'repeat_failures', "
                                              r"but curriculum\.name is 'her'"):
         C.from_dict(C.apply_overrides(ring, {"curriculum.name": "her", "curriculum.repeat_failures.share": 0.5}))
-    assert "curriculum.repeat_failures.share" in [row[0] for row in C.field_docs()]
+    assert "curriculum.repeat_failures.share" in [row[0] for row in configs.field_docs()]

@@ -8,6 +8,7 @@ a ``vmap`` over learners with different learning rates is one program. This play
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any
 
 import jax
@@ -47,3 +48,10 @@ def as_hyper(cls, defaults, hyper) -> Any:
     elif isinstance(hyper, dict):
         hyper = defaults.replace(**hyper)
     return jax.tree_util.tree_map(lambda x: jnp.asarray(x, jnp.float32), hyper)
+
+
+def from_section(cls, section: Any, **fixed: Any) -> Any:
+    """``cls(**fixed)`` with each of its other fields that the config ``section`` holds read from it, so a
+    learner's Spec and Hyper take their values (and defaults) from the config alone."""
+    names = [f.name for f in dataclasses.fields(cls) if f.name not in fixed and hasattr(section, f.name)]
+    return cls(**{n: getattr(section, n) for n in names}, **fixed)

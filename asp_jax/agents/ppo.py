@@ -103,16 +103,9 @@ _LOG_2PI = math.log(2.0 * math.pi)
 
 
 def from_config(cfg, obs_dim: int, action_dim: int) -> PPOSpec:
-    defaults = PPOHyper(
-        lr=cfg.lr, clip_eps=cfg.clip_eps, max_grad_norm=cfg.max_grad_norm, gamma=cfg.gamma,
-        gae_lambda=cfg.gae_lambda, vf_coef=cfg.vf_coef, ent_coef=cfg.ent_coef,
-    )
-    return PPOSpec(
-        obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
-        epochs=cfg.epochs, num_minibatches=cfg.num_minibatches,
-        normalize_advantages=cfg.normalize_advantages, shared_trunk=getattr(cfg, "shared_trunk", False),
-        defaults=defaults,
-    )
+    """``cfg`` is a ``PPOConfig``."""
+    return common.from_section(PPOSpec, cfg, obs_dim=int(obs_dim), action_dim=int(action_dim),
+                               defaults=common.from_section(PPOHyper, cfg))
 
 
 def init(spec: PPOSpec, key: jax.Array, hyper: PPOHyper | dict | None = None) -> PPOState:

@@ -181,22 +181,9 @@ _ADAM = common.adam(1e-8)
 def from_config(cfg, obs_dim: int, action_dim: int) -> TD3Spec:
     """``cfg`` is a ``TD3Config``; DDPG fixes one critic, no smoothing and delay 1."""
     ddpg = cfg.algo == "ddpg"
-    defaults = TD3Hyper(
-        actor_lr=cfg.actor_lr, critic_lr=cfg.critic_lr, gamma=cfg.gamma, tau=cfg.tau,
-        expl_noise=cfg.expl_noise, target_noise=cfg.target_noise, target_noise_clip=cfg.target_noise_clip,
-        max_grad_norm=getattr(cfg, "max_grad_norm", 0.0), action_l2=getattr(cfg, "action_l2", 0.0),
-    )
-    return TD3Spec(
-        obs_dim=int(obs_dim), action_dim=int(action_dim), hidden=cfg.hidden, layers=cfg.layers,
-        batch_size=cfg.batch_size, policy_delay=1 if ddpg else cfg.policy_delay,
-        num_critics=1 if ddpg else 2, target_smoothing=not ddpg,
-        uniform_target_noise=cfg.uniform_target_noise, bc_coef=getattr(cfg, "bc_coef", 0.0),
-        q_filter=getattr(cfg, "q_filter", True), critic_layernorm=getattr(cfg, "critic_layernorm", False),
-        num_atoms=getattr(cfg, "num_atoms", 0), v_min=getattr(cfg, "v_min", _D.v_min),
-        v_max=getattr(cfg, "v_max", _D.v_max), obs_norm=getattr(cfg, "obs_norm", False),
-        crossq=getattr(cfg, "crossq", False), crossq_momentum=getattr(cfg, "crossq_momentum", _D.crossq_momentum),
-        crossq_warmup=getattr(cfg, "crossq_warmup", _D.crossq_warmup), defaults=defaults,
-    )
+    return common.from_section(
+        TD3Spec, cfg, obs_dim=int(obs_dim), action_dim=int(action_dim), policy_delay=1 if ddpg else cfg.policy_delay,
+        num_critics=1 if ddpg else 2, target_smoothing=not ddpg, defaults=common.from_section(TD3Hyper, cfg))
 
 
 def init(spec: TD3Spec, key: jax.Array, hyper: TD3Hyper | dict | None = None) -> TD3State:

@@ -186,15 +186,16 @@ def cmd_sweep(args) -> int:
 
 def cmd_config(args) -> int:
     from asp_jax import config as C
+    from asp_jax.apps import configs
 
     if args.fields:
-        for name, default, allowed, doc in C.field_docs():
+        for name, default, allowed, doc in configs.field_docs():
             print(f"{name:32s} default={default!r:12s} {allowed:30s} {doc}")
         return 0
     if args.config is None:
         raise UserError("config needs a CONFIG file (or --fields)")
     if args.migrate:
-        notes = C.migrate_file(args.config)
+        notes = configs.migrate_file(args.config)
         print("\n".join(f"{args.config}: {n}" for n in notes) if notes else f"{args.config}: already in today's layout")
         return 0
     print(C.dump(_load_config(args)), end="")

@@ -17,6 +17,7 @@ import numpy as np
 from asp_jax import config as C
 from asp_jax import rundir, train
 from asp_jax.agents import td3
+from asp_jax.apps import runfiles
 from asp_jax.envs import make_from_config
 from asp_jax.errors import UserError
 from asp_jax.evaluate import eval_key, evaluate_bob, fixed_goals
@@ -71,7 +72,7 @@ def evaluate_runs(run_dirs, goals: int = 20) -> dict:
 
     run_dirs = list(run_dirs)
     cfgs = [C.to_dict(rundir.read_config(d)) for d in run_dirs]
-    if any(rundir.without_seed_ids(c) != rundir.without_seed_ids(cfgs[0]) for c in cfgs[1:]):
+    if any(runfiles.without_seed_ids(c) != runfiles.without_seed_ids(cfgs[0]) for c in cfgs[1:]):
         raise UserError(f"{', '.join(map(str, run_dirs))}: eval combines run directories of one config "
                         "(differing only in train.seed_ids); evaluate different configs one by one")
     parts = [evaluate_run(d, goals=goals) for d in run_dirs]

@@ -33,7 +33,7 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import FuncFormatter
 
 from asp_jax.apps import stats
-from asp_jax.rundir import read_config_dict, read_curriculum, read_metrics_table, table_columns, without_seed_ids
+from asp_jax.apps.runfiles import read_config_dict, read_curriculum, read_metrics_table, table_columns, without_seed_ids
 
 SMOOTH = 5  # evaluations in the moving average (thesis)
 REACHED, MISSED = "#1a9641", "#d7191c"

@@ -47,6 +47,7 @@ import numpy as np
 
 from asp_jax import config as C
 from asp_jax import rundir, train
+from asp_jax.apps import configs
 from asp_jax.errors import RunError, UserError
 from asp_jax.files import atomic_write_json, atomic_write_text, read_text
 
@@ -107,7 +108,7 @@ def load_space(path: Path) -> tuple[Param, ...]:
     if not isinstance(raw, dict) or not raw:
         raise UserError(f"{path}: a search space is a mapping of config fields to {{choice: [...]}} or "
                         f"{{log|uniform|int: [low, high]}}")
-    known = {name for name, *_ in C.field_docs()}
+    known = {name for name, *_ in configs.field_docs()}
     out = []
     for field, spec in raw.items():
         if field not in known:
@@ -141,7 +142,7 @@ def load_trial_list(path: Path) -> list[dict] | None:
         return None
     if not raw or not all(isinstance(t, dict) for t in raw):
         raise UserError(f"{path}: a list of trials must hold mappings of config fields to values")
-    known = {name for name, *_ in C.field_docs()}
+    known = {name for name, *_ in configs.field_docs()}
     for i, t in enumerate(raw):
         bad = [f for f in t if f not in known]
         if bad:
