@@ -193,6 +193,21 @@ def test_config_migrate_rewrites_an_old_file_keeping_its_comments(tmp_path):
     assert r.returncode == 0 and "already in today's layout" in r.stdout and p.read_text() == text
 
 
+def test_config_migrate_writes_a_file_that_loads_for_every_committed_run_config(tmp_path):
+    """``migrate_file`` on a copy of each docs/data config: the file it writes loads as it is (no in-memory
+    migration) and holds the values the run directory reads; it once dropped train.agent and
+    ppo.rollout_steps only from its notes, and the file it wrote was refused."""
+    from asp_jax.apps import configs
+
+    files = sorted(f for f in (REPO / "docs" / "data").glob("**/config.yaml"))
+    assert len(files) > 40
+    for i, f in enumerate(files):
+        copy = tmp_path / f"c{i}.yaml"
+        copy.write_text(f.read_text())
+        configs.migrate_file(copy)
+        assert C.to_dict(C.load(copy)) == C.to_dict(C.load(f, old_layout=True)), f
+
+
 def test_curriculum_sections_round_trip_and_read_as_attributes():
     cfg = C.from_dict({"curriculum": {"name": "asp", "hindsight": True, "asp": {"stop": "head"}}})
     assert cfg.curriculum.asp.stop == "head" and cfg.curriculum.her.k == 4

@@ -20,8 +20,8 @@ from asp_jax.files import atomic_write_text
 def migrate_file(path: str | Path) -> list[str]:
     """``asp-jax config --migrate``: rewrites a config file of before issue 38 in today's layout (atomically,
     after validating it) and returns one line per change; [] for a file already in it. Only the top-level
-    ``curriculum`` entry is rewritten, so every other line and comment stays; comments mentioning an old
-    dotted key get its new name."""
+    entries that change (``curriculum``, and ``train``/``ppo`` where single-task keys leave them) are
+    rewritten, so every other line and comment stays; comments mentioning an old dotted key get its new name."""
     path = Path(path)
     data = C.read(path)
     new, notes = C.migrate(data)
@@ -35,14 +35,17 @@ def migrate_file(path: str | Path) -> list[str]:
 
     lines = [re.sub(r"curriculum\.(\w+)", renamed, ln) if ln.lstrip().startswith("#") else ln
              for ln in path.read_text().splitlines()]
-    entry = yaml.safe_dump({"curriculum": new["curriculum"]}, sort_keys=False, default_flow_style=None, width=100)
-    start = next((i for i, ln in enumerate(lines) if ln.startswith("curriculum:")), None)
-    if start is None:  # not a block mapping at the top: the whole file in block style, its comments first
-        body = [ln for ln in lines if ln.lstrip().startswith("#")] + [yaml.safe_dump(new, sort_keys=False)]
-    else:
+    for key in [k for k in new if new[k] != data.get(k)]:
+        start = next((i for i, ln in enumerate(lines) if ln.startswith(f"{key}:")), None)
+        if start is None:  # not a block mapping at the top: the whole file in block style, its comments first
+            lines = [ln for ln in lines if ln.lstrip().startswith("#")] + [yaml.safe_dump(new, sort_keys=False)]
+            break
         end = next((i for i in range(start + 1, len(lines)) if lines[i][:1] not in ("", " ", "\t", "#")), len(lines))
-        body = lines[:start] + entry.rstrip("\n").splitlines() + lines[end:]
-    atomic_write_text(path, "\n".join(body).rstrip("\n") + "\n")
+        while end > start + 1 and lines[end - 1][:1] in ("", "#"):  # the comments after the entry stay
+            end -= 1
+        entry = yaml.safe_dump({key: new[key]}, sort_keys=False, default_flow_style=None, width=100)
+        lines = lines[:start] + entry.rstrip("\n").splitlines() + lines[end:]
+    atomic_write_text(path, "\n".join(lines).rstrip("\n") + "\n")
     return notes or ["curriculum: sections reordered"]
 
 
