@@ -133,6 +133,20 @@ tables:
       - [her_fast_1000, ur3e_her_1000]
       - [her_fast_3000, ur3e_her_3000]
 
+  bob_options:
+    file: bench/README.md
+    title: "Bob's learner options of issue 42 (item 4: obs_norm + n_step 3, the parallel config's winner) on the UR3e curricula, without and with them, 5 seeds, evaluation success"
+    thesis: false
+    rows: [asp_4000, asp_opts_4000, window_4000, window_opts_4000, vds_4000, vds_opts_4000, mega_4000, mega_opts_4000,
+           dense_asp_100_short, dense_asp_opts_100_short, dense_asp_300_short, dense_asp_opts_300_short]
+    compare:
+      - [asp_opts_4000, asp_4000]
+      - [window_opts_4000, window_4000]
+      - [vds_opts_4000, vds_4000]
+      - [mega_opts_4000, mega_4000]
+      - [dense_asp_opts_100_short, dense_asp_100_short]
+      - [dense_asp_opts_300_short, dense_asp_300_short]
+
   maze_hard:
     file: docs/HARD_SUBSPACES.md
     title: "The U-maze (issue 40 (c), docs/preregistration/maze.md): success on the 10 hard evaluation goals at episode 2,000, one Bob, 5 seeds"
@@ -640,3 +654,45 @@ experiments:
   box_her_focus: {figure: "–", label: "box: HER + failure-weighted goals", config: "box_her_focus",
     data: [docs/data/box_her_focus_2000ep], episode: 2000, seeds: 5, loop: "–", column: eval_success_hard,
     verdict: "not in the thesis"}
+
+  # issue 42 item 4: the same config without and with td3.obs_norm=true td3.n_step=3, on today's code, one after the other
+  asp_4000: {figure: "–", label: "sparse ASP", config: "ur3e_sparse_asp + train.episodes=4000",
+             data: [docs/data/ur3e_sparse_asp_4000ep_2026-12-24], episode: 4000, seeds: 5, loop: faithful, verdict: "not in the thesis"}
+  asp_opts_4000: {figure: "–", label: "sparse ASP + obs_norm, n_step 3",
+                  config: "ur3e_sparse_asp + train.episodes=4000 td3.obs_norm=true td3.n_step=3",
+                  data: [docs/data/ur3e_sparse_asp_obsnorm_nstep3_4000ep_2026-12-24], episode: 4000, seeds: 5,
+                  loop: faithful, verdict: "not in the thesis"}
+  window_4000: {figure: "–", label: "windowed ASP", config: "ur3e_sparse_asp_window + train.episodes=4000",
+                data: [docs/data/ur3e_sparse_asp_window_4000ep_2026-12-24], episode: 4000, seeds: 5,
+                loop: faithful, verdict: "not in the thesis"}
+  window_opts_4000: {figure: "–", label: "windowed ASP + obs_norm, n_step 3",
+                     config: "ur3e_sparse_asp_window + train.episodes=4000 td3.obs_norm=true td3.n_step=3",
+                     data: [docs/data/ur3e_sparse_asp_window_obsnorm_nstep3_4000ep_2026-12-24], episode: 4000, seeds: 5,
+                     loop: faithful, verdict: "not in the thesis"}
+  dense_asp_100_short: {figure: "–", label: "dense ASP at 100 (a 300-episode run, shortened)",
+                        config: "ur3e_dense_asp + train.episodes=300",
+                        data: [docs/data/ur3e_dense_asp_300ep_shortened_2026-12-24], episode: 100, seeds: 5,
+                        loop: faithful, verdict: "not in the thesis"}
+  dense_asp_opts_100_short: {figure: "–", label: "dense ASP + obs_norm, n_step 3 at 100 (shortened)",
+                             config: "ur3e_dense_asp + train.episodes=300 td3.obs_norm=true td3.n_step=3",
+                             data: [docs/data/ur3e_dense_asp_obsnorm_nstep3_300ep_shortened_2026-12-24], episode: 100,
+                             seeds: 5, loop: faithful, verdict: "not in the thesis"}
+  dense_asp_300_short: {figure: "–", label: "dense ASP at 300 (shortened)", config: "ur3e_dense_asp + train.episodes=300",
+                        data: [docs/data/ur3e_dense_asp_300ep_shortened_2026-12-24], episode: 300, seeds: 5,
+                        loop: faithful, verdict: "not in the thesis"}
+  dense_asp_opts_300_short: {figure: "–", label: "dense ASP + obs_norm, n_step 3 at 300 (shortened)",
+                             config: "ur3e_dense_asp + train.episodes=300 td3.obs_norm=true td3.n_step=3",
+                             data: [docs/data/ur3e_dense_asp_obsnorm_nstep3_300ep_shortened_2026-12-24], episode: 300,
+                             seeds: 5, loop: faithful, verdict: "not in the thesis"}
+  vds_4000: {figure: "–", label: "VDS, sparse ASP's Bob", config: "docs/data/ur3e_sparse_vds_4000ep_2026-12-24/config.yaml",
+             data: [docs/data/ur3e_sparse_vds_4000ep_2026-12-24], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  vds_opts_4000: {figure: "–", label: "VDS + obs_norm, n_step 3",
+                  config: "docs/data/ur3e_sparse_vds_obsnorm_nstep3_4000ep_2026-12-24/config.yaml",
+                  data: [docs/data/ur3e_sparse_vds_obsnorm_nstep3_4000ep_2026-12-24], episode: 4000, seeds: 5,
+                  verdict: "not in the thesis"}
+  mega_4000: {figure: "–", label: "MEGA, sparse ASP's Bob", config: "docs/data/ur3e_sparse_mega_4000ep_2026-12-24/config.yaml",
+             data: [docs/data/ur3e_sparse_mega_4000ep_2026-12-24], episode: 4000, seeds: 5, verdict: "not in the thesis"}
+  mega_opts_4000: {figure: "–", label: "MEGA + obs_norm, n_step 3",
+                  config: "docs/data/ur3e_sparse_mega_obsnorm_nstep3_4000ep_2026-12-24/config.yaml",
+                  data: [docs/data/ur3e_sparse_mega_obsnorm_nstep3_4000ep_2026-12-24], episode: 4000, seeds: 5,
+                  verdict: "not in the thesis"}
