@@ -685,7 +685,7 @@ experiments:
                              config: "ur3e_dense_asp + train.episodes=300 td3.obs_norm=true td3.n_step=3",
                              data: [docs/data/ur3e_dense_asp_obsnorm_nstep3_300ep_shortened_2026-12-24], episode: 300,
                              seeds: 5, loop: faithful, verdict: "not in the thesis"}
-  dense_asp_4000: {figure: "–", label: "dense ASP at 4,000 (as it is; with the options: not yet run)",
+  dense_asp_4000: {figure: "–", label: "dense ASP at 4,000 (as it is; with the options: 3 of 5 seeds so far)",
                    config: "ur3e_dense_asp + train.episodes=4000",
                    data: [docs/data/ur3e_dense_asp_4000ep_2026-12-24_seeds01, docs/data/ur3e_dense_asp_4000ep_2026-12-25_seeds234],
                    episode: 4000, seeds: 5, loop: faithful, verdict: "not in the thesis"}
