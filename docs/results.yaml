@@ -135,18 +135,25 @@ tables:
 
   bob_options:
     file: bench/README.md
-    title: "Bob's learner options of issue 42 (item 4: obs_norm + n_step 3, the parallel config's winner) on the UR3e curricula, without and with them, 5 seeds, evaluation success"
+    title: "Bob's learner options of issue 42 (item 4: obs_norm + n_step 3, the parallel config's winner) on the sparse UR3e curricula, without and with them, 5 seeds, evaluation success"
     thesis: false
-    rows: [asp_4000, asp_opts_4000, window_4000, window_opts_4000, vds_4000, vds_opts_4000, mega_4000, mega_opts_4000,
-           dense_asp_100_short, dense_asp_opts_100_short, dense_asp_300_short, dense_asp_opts_300_short,
-           dense_asp_4000]
+    rows: [asp_4000, asp_opts_4000, window_4000, window_opts_4000, vds_4000, vds_opts_4000, mega_4000, mega_opts_4000]
     compare:
       - [asp_opts_4000, asp_4000]
       - [window_opts_4000, window_4000]
       - [vds_opts_4000, vds_4000]
       - [mega_opts_4000, mega_4000]
+
+  bob_options_dense:
+    file: bench/README.md
+    title: "Bob's learner options of issue 42 (obs_norm + n_step 3) on the dense UR3e ASP config (Fig. 7.1's task), without and with them, 5 seeds, evaluation success"
+    thesis: false
+    rows: [dense_asp_100_short, dense_asp_opts_100_short, dense_asp_300_short, dense_asp_opts_300_short,
+           dense_asp_4000, dense_asp_opts_4000]
+    compare:
       - [dense_asp_opts_100_short, dense_asp_100_short]
       - [dense_asp_opts_300_short, dense_asp_300_short]
+      - [dense_asp_opts_4000, dense_asp_4000]
 
   maze_hard:
     file: docs/HARD_SUBSPACES.md
@@ -685,10 +692,16 @@ experiments:
                              config: "ur3e_dense_asp + train.episodes=300 td3.obs_norm=true td3.n_step=3",
                              data: [docs/data/ur3e_dense_asp_obsnorm_nstep3_300ep_shortened_2026-12-24], episode: 300,
                              seeds: 5, loop: faithful, verdict: "not in the thesis"}
-  dense_asp_4000: {figure: "–", label: "dense ASP at 4,000 (as it is; with the options: 3 of 5 seeds so far)",
+  dense_asp_4000: {figure: "–", label: "dense ASP at 4,000",
                    config: "ur3e_dense_asp + train.episodes=4000",
                    data: [docs/data/ur3e_dense_asp_4000ep_2026-12-24_seeds01, docs/data/ur3e_dense_asp_4000ep_2026-12-25_seeds234],
                    episode: 4000, seeds: 5, loop: faithful, verdict: "not in the thesis"}
+  dense_asp_opts_4000: {figure: "–", label: "dense ASP + obs_norm, n_step 3 at 4,000",
+                        config: "ur3e_dense_asp + train.episodes=4000 td3.obs_norm=true td3.n_step=3",
+                        data: [docs/data/ur3e_dense_asp_obsnorm_nstep3_4000ep_2026-12-25_seeds01,
+                               docs/data/ur3e_dense_asp_obsnorm_nstep3_4000ep_2026-12-25_seed2,
+                               docs/data/ur3e_dense_asp_obsnorm_nstep3_4000ep_2026-12-25_seeds34],
+                        episode: 4000, seeds: 5, loop: faithful, verdict: "not in the thesis"}
   vds_4000: {figure: "–", label: "VDS, sparse ASP's Bob", config: "docs/data/ur3e_sparse_vds_4000ep_2026-12-24/config.yaml",
              data: [docs/data/ur3e_sparse_vds_4000ep_2026-12-24], episode: 4000, seeds: 5, verdict: "not in the thesis"}
   vds_opts_4000: {figure: "–", label: "VDS + obs_norm, n_step 3",
