@@ -146,10 +146,10 @@ tables:
 
   bob_options_dense:
     file: bench/README.md
-    title: "Bob's learner options of issue 42 (obs_norm + n_step 3) on the dense UR3e ASP config (Fig. 7.1's task), without and with them, 5 seeds, evaluation success"
+    title: "Bob's learner options of issue 42 (obs_norm + n_step 3) on the dense UR3e configs (Fig. 7.1's task), ASP and random goals, without and with them, 5 seeds, evaluation success"
     thesis: false
     rows: [dense_asp_100_short, dense_asp_opts_100_short, dense_asp_300_short, dense_asp_opts_300_short,
-           dense_asp_4000, dense_asp_opts_4000]
+           dense_asp_4000, dense_asp_opts_4000, dense_random_opts_4000]
     compare:
       - [dense_asp_opts_100_short, dense_asp_100_short]
       - [dense_asp_opts_300_short, dense_asp_300_short]
@@ -702,6 +702,12 @@ experiments:
                                docs/data/ur3e_dense_asp_obsnorm_nstep3_4000ep_2026-12-25_seed2,
                                docs/data/ur3e_dense_asp_obsnorm_nstep3_4000ep_2026-12-25_seeds34],
                         episode: 4000, seeds: 5, loop: faithful, verdict: "not in the thesis"}
+  dense_random_opts_4000: {figure: "–", label: "dense random goals + obs_norm, n_step 3 at 4,000",
+                           config: "ur3e_dense_random + train.episodes=4000 td3.obs_norm=true td3.n_step=3",
+                           data: [docs/data/ur3e_dense_random_obsnorm_nstep3_4000ep_2026-12-25_seeds01,
+                                  docs/data/ur3e_dense_random_obsnorm_nstep3_4000ep_2026-12-25_seeds23,
+                                  docs/data/ur3e_dense_random_obsnorm_nstep3_4000ep_2026-12-25_seed4],
+                           episode: 4000, seeds: 5, verdict: "not in the thesis"}
   vds_4000: {figure: "–", label: "VDS, sparse ASP's Bob", config: "docs/data/ur3e_sparse_vds_4000ep_2026-12-24/config.yaml",
              data: [docs/data/ur3e_sparse_vds_4000ep_2026-12-24], episode: 4000, seeds: 5, verdict: "not in the thesis"}
   vds_opts_4000: {figure: "–", label: "VDS + obs_norm, n_step 3",
